@@ -184,8 +184,8 @@ fn fold_of_second_cycle() {
     assert!((fe - fc).abs() < 1e-4, "{fe} vs {fc}");
 }
 
-/// The analyses' tsit45 (rtol 1e-10) against the paper's RK4 at dt = 5e-4 on 10 periods at
-/// f = 0.1: RK4's global error is ~ C dt^4 and tsit45's ~ rtol * steps; both below 1e-8.
+/// The analyses' DOP853 (rtol 1e-10) against the paper's RK4 at dt = 5e-4 on 10 periods at
+/// f = 0.1: RK4's global error is ~ C dt^4 and DOP853's ~ rtol * steps; both below 1e-8.
 #[test]
 fn default_method_agrees_with_paper_rk4() {
     let model = deformable(1.0, 1.0, 0.1);

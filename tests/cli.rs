@@ -215,8 +215,16 @@ fn every_invalid_input_is_a_named_error_with_exit_code_2() {
             "vesicle.eta_in",
         ),
         (
-            "membrane-viscosity",
-            |s| s["vesicle"]["eta_mb"] = 0.5.into(),
+            "negative-membrane-viscosity",
+            |s| s["vesicle"]["eta_mb"] = (-0.5).into(),
+            "vesicle.eta_mb",
+        ),
+        (
+            "membrane-viscosity-with-paper-fits",
+            |s| {
+                s["vesicle"]["eta_mb"] = 0.5.into();
+                s["vesicle"]["shape_functions"] = "paper-fit".into();
+            },
             "vesicle.eta_mb",
         ),
         (

@@ -8,7 +8,7 @@ use vesicle_ks::model::geometry::{
     MIN_REDUCED_VOLUME,
 };
 use vesicle_ks::model::shape::{rest_shape_root, ShapeFunctions};
-use vesicle_ks::model::{Deformable, ShearProtocol, VectorField, Viscosities};
+use vesicle_ks::model::{tumbling_factor, Deformable, ShearProtocol, VectorField, Viscosities};
 
 #[test]
 fn report_has_every_field_of_the_cli_json() {
@@ -21,6 +21,7 @@ fn report_has_every_field_of_the_cli_json() {
         "theta_tt_eta1",
         "axes",
         "f2",
+        "f3",
         "bending_energy_over_kappa",
         "restoring_force",
     ] {
@@ -143,5 +144,52 @@ fn deformable_model_relaxes_to_the_computed_rest_shape() {
             y[0]
         );
         assert_eq!(y[1], 0.1);
+    }
+}
+
+/// Membrane viscosity enters Eq. (4) only through `f2 (eta_in - 1) + f2 f3 eta_mb`, so
+/// `B(eta_in, eta_mb) = B(eta_in + f3(alpha) eta_mb, 0)` at every alpha (the two sides differ
+/// by the rounding of one product, ~1e-15), with the slope including `df3/dalpha`
+/// (checked against a central difference, error O(h^2) ~ 1e-10 for h = 1e-6 plus rounding
+/// eps/h ~ 1e-10); and a very viscous membrane freezes the tank-treading like a very viscous
+/// interior: `B -> f0 f1` (Jeffery) from above, with the remainder `f0/(f1 D)`,
+/// `D = 1 + f2 f3 eta_mb > f2 f3 eta_mb` at `eta_in = 1`.
+#[test]
+fn membrane_viscosity_acts_as_an_interior_viscosity_weighted_by_f3() {
+    for v_star in [0.85, 0.95] {
+        let shape = EllipsoidFamily::cached(v_star).unwrap();
+        for frac in [0.2, 0.5, 0.9, 0.99] {
+            let alpha = frac * shape.alpha_max();
+            let f3 = shape.f3(alpha).expect("the ellipsoid family has f3").value;
+            assert!(f3 > 0.0 && f3.is_finite(), "f3({alpha}) = {f3}");
+            for (eta_in, eta_mb) in [(1.0, 0.5), (2.0, 3.0), (0.2, 10.0)] {
+                let with = tumbling_factor(&shape, Viscosities { eta_in, eta_mb }, alpha);
+                let folded = tumbling_factor(
+                    &shape,
+                    Viscosities { eta_in: eta_in + f3 * eta_mb, eta_mb: 0.0 },
+                    alpha,
+                );
+                assert!((with.value - folded.value).abs() < 1e-13, "{with:?} vs {folded:?}");
+                let h = 1e-6;
+                let b = |a: f64| tumbling_factor(&shape, Viscosities { eta_in, eta_mb }, a).value;
+                let fd = (b(alpha + h) - b(alpha - h)) / (2.0 * h);
+                assert!(
+                    (with.slope - fd).abs() < 1e-7 * (1.0 + fd.abs()),
+                    "dB/dalpha at {alpha}: {} vs {fd}",
+                    with.slope
+                );
+            }
+            let stiff = tumbling_factor(&shape, Viscosities { eta_in: 1.0, eta_mb: 1e6 }, alpha);
+            let f0 = (1.0 - alpha * alpha) / (1.0 + alpha * alpha);
+            let f1 = 2.0 * alpha / (1.0 - alpha * alpha);
+            let f2 = shape.f2(alpha).value;
+            let excess = stiff.value - f0 * f1;
+            assert!(
+                excess > 0.0 && excess < f0 / (f1 * f2 * f3 * 1e6),
+                "{} vs {}",
+                stiff.value,
+                f0 * f1
+            );
+        }
     }
 }

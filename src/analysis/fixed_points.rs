@@ -31,7 +31,7 @@ pub struct NewtonOptions {
 
 impl Default for NewtonOptions {
     /// `residual_tol = 1e-9`: 100 times the map's integration error at the analyses'
-    /// tolerance (tsit45 rtol 1e-10), so it is reachable, and small enough that the root is
+    /// tolerance (DOP853 rtol 1e-10), so it is reachable, and small enough that the root is
     /// located to `1e-9 / |1 - lambda|`.
     fn default() -> Self {
         Self {

@@ -16,16 +16,17 @@ pub mod response;
 pub mod steady;
 pub mod strobe;
 
-use crate::integrate::diffsol::{Diffsol, Scheme};
-use crate::integrate::Method;
+use crate::integrate::{Explicit, Method, Pair};
 
-/// The analyses' default integrator: Tsitouras 5(4) (tsit45) at `rtol = 1e-10`,
+/// The analyses' default integrator: our DOP853 (Hairer's 8(5,3) pair) at `rtol = 1e-10`,
 /// `atol = 1e-12`.
 ///
-/// Why: it is about 70 times faster than the paper's RK4 at `dt = 5e-4` on these problems
-/// (measured in TOOLCHAIN.md: 0.34 ms against 24 ms for ten periods at f = 0.1) and, at this
-/// tolerance, its stroboscopic samples agree with RK4 at `dt = 5e-4` to about `1e-9`
-/// (checked in `tests/analysis.rs`), far below every tolerance of the analyses (`>= 1e-7`).
+/// Why: on these smooth, mostly non-stiff problems it is the fastest method of the registry
+/// at equal error (bench/results/work-precision.md: 1.4 to 4.6 times faster than diffsol's
+/// tsit45 at 1e-6 and 1e-9, which the analyses used before, and 50 to 600 times faster than
+/// the paper's RK4 at `dt = 5e-4`), and at this tolerance its stroboscopic samples agree with
+/// RK4 at `dt = 5e-4` to below `1e-8` (checked in `tests/analysis.rs`), far below every
+/// tolerance of the analyses (`>= 1e-7`).
 pub fn default_method() -> Method {
-    Method::Adaptive(Diffsol::new(Scheme::Tsit45, 1e-10, 1e-12))
+    Method::Explicit(Explicit::new(Pair::Dop853, 1e-10, 1e-12))
 }

@@ -4,8 +4,6 @@
 //! `theta_ss = 0.5 arccos(1/B(alpha_ss))` (MODEL.md).
 
 use crate::error::IntegrateError;
-use crate::integrate::diffsol::{Diffsol, Scheme};
-use crate::integrate::Integrator;
 use crate::model::{
     tank_treading_angle, Deformable, ShapeFunctions, ShearProtocol, VectorField, Viscosities,
 };
@@ -44,7 +42,7 @@ pub struct SteadyState {
 /// Criterion: after a transient of `200/gamma + 200` time units, over a window of
 /// `100/gamma + 100`: theta falling by more than pi is TB; a theta range below `1e-7` rad is
 /// TT (then the fixed point is refined by Newton's method on the RHS); otherwise SW. The
-/// integrator is diffsol's tsit45 at rtol 1e-10.
+/// integrator is [`super::default_method`] (DOP853 at rtol 1e-10).
 pub fn classify<S: ShapeFunctions + Clone>(
     shape: &S,
     v: Viscosities,
@@ -58,8 +56,7 @@ pub fn classify<S: ShapeFunctions + Clone>(
         .map(|i| transient + window * i as f64 / (n - 1) as f64)
         .collect();
     let y0 = [shape.alpha_rest(), 0.0];
-    let solver = Diffsol::new(Scheme::Tsit45, 1e-10, 1e-12);
-    let sol = solver.integrate(&model, 0.0, y0, &stops)?;
+    let sol = super::default_method().integrate(&model, 0.0, y0, &stops)?;
     let theta: Vec<f64> = sol.y.iter().map(|y| y[1]).collect();
     let (lo, hi) = theta
         .iter()

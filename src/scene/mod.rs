@@ -100,7 +100,7 @@ pub struct TimeSpec {
 }
 
 /// The `integrator` block: `{"method": "rk4", "dt": ...}` or
-/// `{"method": "bdf"|"esdirk34"|"tr_bdf2"|"tsit45", "rtol": ..., "atol": ...}`.
+/// `{"method": "bdf"|"esdirk34"|"tr_bdf2"|"tsit45"|"dop853", "rtol": ..., "atol": ...}`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct IntegratorSpec {

@@ -111,6 +111,19 @@ impl SphereRule {
         self.order
     }
 
+    /// `∫_{S²} f(u1², u2², u3²) dΩ` for an integrand even in every `u_i` (the symmetry
+    /// the octant rule needs), with the same compensated row sums as [`Self::integrate`]:
+    /// the rule for the other surface integrals of the ellipsoid (e.g.
+    /// [`super::membrane`]), which converge exponentially for the same reason.
+    pub fn integrate_even(&self, f: impl Fn([f64; 3]) -> f64) -> f64 {
+        let mut total = Neumaier::default();
+        for row in self.points.chunks(self.order) {
+            let acc: f64 = row.iter().map(|&[s1, s2, s3, w]| w * f([s1, s2, s3])).sum();
+            total.add(acc);
+        }
+        total.sum()
+    }
+
     /// Area, bending energy and their `ln a_i` gradients of the ellipsoid with these
     /// semi-axes (all axes must be positive and finite; otherwise the result is NaN).
     pub fn integrate(&self, axes: [f64; 3]) -> EllipsoidIntegrals {

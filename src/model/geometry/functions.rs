@@ -1,4 +1,5 @@
-//! [`EllipsoidFamily`]: the shape functions `S(alpha)` and `f2(alpha)` of the KS model for
+//! [`EllipsoidFamily`]: the shape functions `S(alpha)`, `f2(alpha)` and `f3(alpha)` (membrane
+//! viscosity, [`super::membrane`]) of the KS model for
 //! any reduced volume in `[0.6, 0.99]`, computed once from the ellipsoid family and then
 //! interpolated, behind the same [`ShapeFunctions`] trait as the paper's V* = 0.9 fits.
 //!
@@ -9,7 +10,7 @@
 //! analytic: `u` is an analytic coordinate along the family through the fold, so
 //!
 //! ```text
-//! P(u) = u S(alpha) / alpha      and      f2(u)
+//! P(u) = u S(alpha) / alpha,      f2(u)      and      f3(u)
 //! ```
 //!
 //! are analytic on the closed interval (the factor `1/alpha` uses `S(0) = 0`, `S` odd in
@@ -21,7 +22,7 @@
 //!
 //! ```text
 //! S = alpha P(u)/u,   dS/dalpha = P/u - alpha (u P'(u) - P)/(2 u³),
-//! f2 = f2(u),         df2/dalpha = -f2'(u)/(2u).
+//! f2 = f2(u),         df2/dalpha = -f2'(u)/(2u)      (f3 alike).
 //! ```
 //!
 //! ## Accuracy and cost (measured, release build, 2-core shared machine)
@@ -51,6 +52,7 @@
 
 use super::family::ShapeFamily;
 use super::interp::PiecewiseChebyshev;
+use super::membrane;
 use super::GeometryError;
 use crate::model::shape::{ShapeFunctions, WithSlope};
 use std::collections::HashMap;
@@ -73,6 +75,8 @@ struct Tables {
     /// `P(u) = u S / alpha`.
     force: Series,
     f2: Series,
+    /// `f3(u)` ([`super::membrane`]).
+    f3: Series,
     build_time: Duration,
 }
 
@@ -94,6 +98,7 @@ impl EllipsoidFamily {
         let nodes = Series::points(PANELS, 0.0, u_max);
         let mut force = Vec::with_capacity(nodes.len());
         let mut f2 = Vec::with_capacity(nodes.len());
+        let mut f3 = Vec::with_capacity(nodes.len());
         let fail = GeometryError::NoConvergence {
             what: "shape-function tables",
             reduced_volume,
@@ -101,14 +106,17 @@ impl EllipsoidFamily {
         for &u in &nodes {
             let point = family.point(family.psi_of_gap(u * u)?)?;
             let p = u * point.restoring_force / point.alpha;
-            if !(p.is_finite() && point.f2.is_finite()) {
+            let membrane = membrane::f3(point.axes);
+            if !(p.is_finite() && point.f2.is_finite() && membrane.is_finite()) {
                 return Err(fail);
             }
             force.push(p);
             f2.push(point.f2);
+            f3.push(membrane);
         }
         let force = Series::from_values(&force, 0.0, u_max).ok_or(fail)?;
         let f2 = Series::from_values(&f2, 0.0, u_max).ok_or(fail)?;
+        let f3 = Series::from_values(&f3, 0.0, u_max).ok_or(fail)?;
         let alpha_rest = family.alpha_rest();
         Ok(Self {
             tables: Arc::new(Tables {
@@ -118,6 +126,7 @@ impl EllipsoidFamily {
                 u_max,
                 force,
                 f2,
+                f3,
                 build_time: start.elapsed(),
             }),
         })
@@ -206,6 +215,22 @@ impl ShapeFunctions for EllipsoidFamily {
 
     #[inline]
     fn f2(&self, alpha: f64) -> WithSlope {
+        self.even_function(&self.tables.f2, alpha)
+    }
+
+    /// `f3 = 0.5 E_s R_S/(f1² V)` ([`super::membrane`]), tabulated like `f2`.
+    #[inline]
+    fn f3(&self, alpha: f64) -> Option<WithSlope> {
+        Some(self.even_function(&self.tables.f3, alpha))
+    }
+}
+
+impl EllipsoidFamily {
+    /// A tabulated function even in `alpha` (`f2`, `f3`: the mirror image `a1 <-> a2` leaves
+    /// them unchanged): value and `d/dalpha = -f'(u)/(2u)` at `u = √(alpha_max - |alpha|)`;
+    /// at the fold the slope is the infinite limit, a NaN input gives NaN.
+    #[inline]
+    fn even_function(&self, series: &Series, alpha: f64) -> WithSlope {
         let t = &*self.tables;
         let a = alpha.abs();
         let sign = if alpha < 0.0 { -1.0 } else { 1.0 };
@@ -216,7 +241,7 @@ impl ShapeFunctions for EllipsoidFamily {
             };
         }
         let u = (t.alpha_max - a).max(0.0).sqrt().min(t.u_max);
-        let (f, df) = t.f2.eval(u);
+        let (f, df) = series.eval(u);
         let slope = if u > 0.0 {
             -0.5 * df / u
         } else {
@@ -226,10 +251,6 @@ impl ShapeFunctions for EllipsoidFamily {
             value: f,
             slope: sign * slope,
         }
-    }
-
-    fn f3(&self, _alpha: f64) -> Option<WithSlope> {
-        None
     }
 }
 
@@ -251,12 +272,16 @@ mod tests {
             let fam = shape.family();
             let am = fam.alpha_max();
             let mut rows = Vec::new();
+            let mut f3_rel = 0.0f64;
             for i in 1..200 {
                 // irregular sample, away from the panel points
                 let a =
                     am * (i as f64 / 200.0 + 1.3e-3 * (7.0 * i as f64).sin()).clamp(1e-3, 0.999);
                 let direct = fam.at_alpha(a).unwrap();
                 rows.push((a, direct, shape.restoring_force(a).value, shape.f2(a).value));
+                let want = membrane::f3(direct.axes);
+                let got = shape.f3(a).unwrap().value;
+                f3_rel = f3_rel.max(((got - want) / want).abs());
             }
             let scale = rows
                 .iter()
@@ -271,7 +296,8 @@ mod tests {
                 }
                 f2_rel = f2_rel.max(((f - direct.f2) / direct.f2).abs());
             }
-            println!("V* = {v}: S rel {rel:.1e}, S scaled {scaled:.1e}, f2 rel {f2_rel:.1e}");
+            println!("V* = {v}: S rel {rel:.1e}, S scaled {scaled:.1e}, f2 rel {f2_rel:.1e}, f3 rel {f3_rel:.1e}");
+            assert!(f3_rel < 1e-13, "V* = {v}: f3 rel err {f3_rel:e}");
             assert!(rel < 5e-12, "V* = {v}: S rel err {rel:e}");
             assert!(scaled < 1e-11, "V* = {v}: S scaled err {scaled:e}");
             assert!(f2_rel < 1e-13, "V* = {v}: f2 rel err {f2_rel:e}");
@@ -321,13 +347,18 @@ mod tests {
                 "S' at {a}: {} vs {fd}",
                 s.slope
             );
-            let f = shape.f2(a);
-            let fd = (shape.f2(a + h).value - shape.f2(a - h).value) / (2.0 * h);
-            assert!(
-                (f.slope - fd).abs() < 1e-6 * (1.0 + fd.abs()),
-                "f2' at {a}: {} vs {fd}",
-                f.slope
-            );
+            for (name, func) in [
+                ("f2", &(|x: f64| shape.f2(x)) as &dyn Fn(f64) -> WithSlope),
+                ("f3", &|x: f64| shape.f3(x).unwrap()),
+            ] {
+                let f = func(a);
+                let fd = (func(a + h).value - func(a - h).value) / (2.0 * h);
+                assert!(
+                    (f.slope - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                    "{name}' at {a}: {} vs {fd}",
+                    f.slope
+                );
+            }
         }
     }
 

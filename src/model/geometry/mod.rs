@@ -11,6 +11,8 @@
 //! * [`family`]: the ellipsoids of one `V*` along the arc oblate → prolate → fold, the fold
 //!   `alpha_max`, the rest shape, `S = -(1/κ) dF/dalpha` — and why `S` diverges like
 //!   `1/√(alpha_max - alpha)`;
+//! * [`membrane`]: the membrane-viscosity factor `f3 = 0.5 E_s R_S/(f1² V)` (its
+//!   derivation from the KS dissipation, sphere limit 1.2);
 //! * [`functions`]: [`EllipsoidFamily`], the [`ShapeFunctions`](crate::model::shape::ShapeFunctions)
 //!   implementation (Chebyshev tables in `u = √(alpha_max - alpha)`, process-wide cache);
 //! * [`geometry_report`]: the numbers `vesicle geometry` prints.
@@ -63,6 +65,7 @@ pub mod ellipsoid;
 pub mod family;
 pub mod functions;
 pub mod interp;
+pub mod membrane;
 
 pub use family::{FamilyPoint, ShapeFamily, MAX_REDUCED_VOLUME, MIN_REDUCED_VOLUME};
 pub use functions::EllipsoidFamily;
@@ -140,6 +143,9 @@ pub struct GeometryReport {
     /// `f2` at `alpha`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub f2: Option<f64>,
+    /// The membrane-viscosity factor `f3 = 0.5 E_s R_S/(f1² V)` at `alpha` ([`membrane`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub f3: Option<f64>,
     /// `F/κ` at `alpha`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bending_energy_over_kappa: Option<f64>,
@@ -168,6 +174,7 @@ pub fn geometry_report(v_star: f64, alpha: Option<f64>) -> Result<GeometryReport
         alpha,
         axes: None,
         f2: None,
+        f3: None,
         bending_energy_over_kappa: None,
         restoring_force: None,
     };
@@ -181,6 +188,7 @@ pub fn geometry_report(v_star: f64, alpha: Option<f64>) -> Result<GeometryReport
         let point = family.at_alpha(alpha)?;
         report.axes = Some(point.axes);
         report.f2 = Some(point.f2);
+        report.f3 = Some(membrane::f3(point.axes));
         report.bending_energy_over_kappa = Some(point.bending_energy);
         // S(0) = 0 exactly by symmetry; the quotient there is 0/0-prone.
         report.restoring_force = Some(if alpha == 0.0 {
