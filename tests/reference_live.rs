@@ -59,7 +59,7 @@ fn a_python_exception_names_script_and_scene() {
     let mut spec =
         vesicle_ks::scene::SceneFile::read(&golden::default_dir().join("scenes/tt-f0.1.json"))
             .unwrap();
-    spec.vesicle.reduced_volume = 0.85; // the Python side only has the V* = 0.9 fits
+    spec.vesicle.reduced_volume = 0.5; // outside the range [0.6, 0.99] of the Python geometry
     let err = reference::solve(
         &spec,
         "edited-scene",

@@ -33,6 +33,10 @@ pub struct FoldOptions {
     pub max_jump: f64,
     /// Newton settings.
     pub newton: NewtonOptions,
+    /// The map followed is the `periods`-th iterate of `P_f` (a period-`q` cycle of a
+    /// locking window `rho = p/q` is a fixed point of `P_f^q` with winding `p`); 1 for the
+    /// period-1 cycles of Sec. IV.
+    pub periods: usize,
 }
 
 impl Default for FoldOptions {
@@ -43,6 +47,7 @@ impl Default for FoldOptions {
             f_bounds: (1e-3, 10.0),
             max_jump: 0.05,
             newton: NewtonOptions::default(),
+            periods: 1,
         }
     }
 }
@@ -110,7 +115,7 @@ pub fn continue_to_fold<const N: usize, M: VectorField<N>>(
             _ => y,
         };
         let model = model_at(f_next);
-        let map = StroboscopicMap::new(&model, method, 1.0 / f_next);
+        let map = StroboscopicMap::new(&model, method, opts.periods.max(1) as f64 / f_next);
         let ti = map.theta_idx;
         steps += 1;
         match newton(&map, pred, Some(winding), alpha_bounds, &opts.newton) {

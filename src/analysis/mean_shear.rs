@@ -14,8 +14,11 @@
 //! * **Locking**: `rho = n/m` is locked when the map `P^m` has a fixed point with winding
 //!   `n` (Newton), the windows' edges are folds of that fixed point (continuation in f).
 
+use super::fixed_points::{newton, NewtonOptions};
+use super::fold::{continue_to_fold, Fold, FoldOptions};
 use super::strobe::StroboscopicMap;
 use crate::error::IntegrateError;
+use crate::integrate::Method;
 use crate::model::VectorField;
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -83,6 +86,76 @@ pub fn nearby_rational(x: f64, max_den: i64, tol: f64) -> Option<(i64, i64)> {
     (1..=max_den).find_map(|m| {
         let n = (x * m as f64).round();
         ((x - n / m as f64).abs() < tol).then_some((n as i64, m))
+    })
+}
+
+/// A locking window `rho = winding/periods` in the shear frequency, with both edges.
+#[derive(Debug, Clone, Serialize)]
+pub struct LockingWindow {
+    /// `(n, m)`: theta turns by `n pi` every `m` shear periods.
+    pub rotation: (i64, usize),
+    /// The locked state found at the starting frequency (stroboscopic, `t = 0 mod m/f`).
+    pub state: Vec<f64>,
+    /// Its Floquet multipliers' moduli (both < 1: the locked cycle is the attractor).
+    pub multipliers: Vec<f64>,
+    /// The lower edge (a fold of the locked cycle).
+    pub low: Fold,
+    /// The upper edge.
+    pub high: Fold,
+}
+
+/// The locking window `rho = winding/periods` containing `f_inside`: relax `y0` under the
+/// `periods`-th iterate `P^m` of the stroboscopic map for `relax` iterations, refine the
+/// locked cycle as a fixed point of `P^m` with winding `n` (Newton), and follow it in `f`
+/// both ways to its saddle-node folds ([`continue_to_fold`], first step `1e-4 f`, bracket
+/// half-width `precision`, within 5% of `f_inside`). Errors say which step failed (e.g. no
+/// locked cycle at `f_inside`: the frequency lies outside the window).
+#[allow(clippy::too_many_arguments)]
+pub fn locking_window<const N: usize, M: VectorField<N>>(
+    model_at: &(dyn Fn(f64) -> M + Sync),
+    method: &Method,
+    f_inside: f64,
+    y0: [f64; N],
+    (winding, periods): (i64, usize),
+    relax: usize,
+    alpha_bounds: (f64, f64),
+    precision: f64,
+) -> Result<LockingWindow, String> {
+    let m = model_at(f_inside);
+    let map = StroboscopicMap::new(&m, method, periods.max(1) as f64 / f_inside);
+    let y = *map
+        .iterate(y0, relax)
+        .map_err(|e| format!("relaxing at f = {f_inside}: {e}"))?
+        .last()
+        .ok_or("no iterate")?;
+    let fp = newton(&map, y, Some(winding), alpha_bounds, &NewtonOptions {
+        max_iterations: 15,
+        ..NewtonOptions::default()
+    })
+    .map_err(|e| format!("no locked cycle rho = {winding}/{periods} at f = {f_inside}: {e:?}"))?;
+    let start: [f64; N] = std::array::from_fn(|i| fp.state[i]);
+    let opts = |step: f64| FoldOptions {
+        first_step: step,
+        precision,
+        f_bounds: (0.95 * f_inside, 1.05 * f_inside),
+        periods,
+        ..FoldOptions::default()
+    };
+    let (low, high) = rayon::join(
+        || continue_to_fold(model_at, method, f_inside, start, winding, alpha_bounds, &opts(-1e-4)),
+        || continue_to_fold(model_at, method, f_inside, start, winding, alpha_bounds, &opts(1e-4)),
+    );
+    Ok(LockingWindow {
+        rotation: (winding, periods),
+        state: fp.state.clone(),
+        multipliers: fp
+            .multipliers
+            .iter()
+            .zip(&fp.multipliers_imag)
+            .map(|(re, im)| re.hypot(*im))
+            .collect(),
+        low,
+        high,
     })
 }
 

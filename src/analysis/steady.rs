@@ -141,7 +141,8 @@ pub struct Boundaries {
 }
 
 /// Locates `eta_tt_end` and `eta_tb_start` at shear rate `gamma` by bisection on
-/// [`classify`] in `0.5 <= eta_in <= 40` down to the bracket half-width `precision`.
+/// [`classify`] in `0.5 <= eta_in <= 40` (`eta_mb = 0`) down to the bracket half-width
+/// `precision`.
 ///
 /// The classification's TT test (theta range below 1e-7 rad after the transient) makes
 /// slowly converging TT states near the boundary read as SW, so `eta_tt_end` is a lower
@@ -152,19 +153,26 @@ pub fn boundaries<S: ShapeFunctions + Clone>(
     gamma: f64,
     precision: f64,
 ) -> Result<Boundaries, IntegrateError> {
-    let phase = |eta: f64| {
-        classify(
-            shape,
-            Viscosities {
-                eta_in: eta,
-                eta_mb: 0.0,
-            },
-            gamma,
-        )
-        .map(|s| s.phase)
-    };
+    boundaries_along(shape, gamma, precision, (0.5, 40.0), &|eta| Viscosities {
+        eta_in: eta,
+        eta_mb: 0.0,
+    })
+}
+
+/// The same boundaries along any one-parameter family of viscosities `viscosities(x)`,
+/// `x` in `range` (e.g. the membrane viscosity at `eta_in = 1`, Fig. 2a): TT below the
+/// first returned value, TB above the second (the fields keep their `eta_*` names; they hold
+/// `x`). A boundary outside `range` is reported as the range's end.
+pub fn boundaries_along<S: ShapeFunctions + Clone>(
+    shape: &S,
+    gamma: f64,
+    precision: f64,
+    range: (f64, f64),
+    viscosities: &dyn Fn(f64) -> Viscosities,
+) -> Result<Boundaries, IntegrateError> {
+    let phase = |x: f64| classify(shape, viscosities(x), gamma).map(|s| s.phase);
     let bisect = |pred: &dyn Fn(Phase) -> bool| -> Result<f64, IntegrateError> {
-        let (mut lo, mut hi) = (0.5, 40.0);
+        let (mut lo, mut hi) = range;
         if !pred(phase(lo)?) {
             return Ok(lo);
         }

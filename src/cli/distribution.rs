@@ -3,8 +3,6 @@
 
 use super::{output, Failure, SCHEMA_VERSION};
 use clap::{Args, ValueEnum};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use vesicle_ks::analysis::ensemble::{self, InitialDistribution};
 use vesicle_ks::analysis::{distribution, fokker_planck};
@@ -41,21 +39,6 @@ pub struct DistributionArgs {
     pub out: Option<PathBuf>,
 }
 
-/// A progress bar on stderr, hidden when stderr is not a terminal.
-pub fn progress(len: u64, what: &str) -> ProgressBar {
-    let bar = ProgressBar::new(len);
-    if std::io::stderr().is_terminal() {
-        bar.set_draw_target(ProgressDrawTarget::stderr());
-        if let Ok(style) = ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({eta})") {
-            bar.set_style(style);
-        }
-        bar.set_message(what.to_string());
-    } else {
-        bar.set_draw_target(ProgressDrawTarget::hidden());
-    }
-    bar
-}
-
 /// Runs `vesicle distribution`.
 pub fn run(args: DistributionArgs) -> Result<(), Failure> {
     let scene = Scene::from_file(&args.scene)?;
@@ -85,7 +68,7 @@ pub fn run(args: DistributionArgs) -> Result<(), Failure> {
     let t = (args.periods as f64 + args.phase) / f;
     let (dist, extra) = match args.method {
         DistMethod::Ensemble => {
-            let bar = progress(setup.ensemble.trajectories as u64, "trajectories");
+            let bar = super::analysis::progress(setup.ensemble.trajectories as u64, "trajectories");
             let ens = ensemble::run(&setup.problem, &setup.ensemble, &[t], &|k| bar.inc(k))?;
             bar.finish_and_clear();
             let d = distribution::from_samples(&ens.theta[0], args.bins);

@@ -4,7 +4,6 @@ mod analysis;
 #[cfg(feature = "reference")]
 mod bench;
 mod distribution;
-mod figure_noise;
 mod figures;
 mod output;
 
@@ -153,7 +152,7 @@ enum Command {
         #[arg(long)]
         quick: bool,
     },
-    /// Every figure of Secs. III-VI and report.md with the claims table.
+    /// Every figure of Secs. III-VII and report.md with the claims table.
     Reproduce {
         /// Output folder.
         #[arg(long, default_value = "reproduce")]
@@ -394,15 +393,7 @@ fn dispatch(command: Command) -> Result<(), Failure> {
         Command::SteadyBoundaries { shear, precision } => {
             analysis::steady_boundaries(shear, precision)
         }
-        Command::Figure { name, out, quick } if figure_noise::NAMES.contains(&name.as_str()) => {
-            let (paths, checks) = figure_noise::run(&name, &out, quick)?;
-            let files: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
-            output::write_json(
-                &serde_json::json!({"figure": name, "files": files, "ensemble_checks": checks}),
-                None,
-            )
-        }
-        Command::Figure { name, out, .. } => figures::figure(&name, &out),
+        Command::Figure { name, out, quick } => figures::figure(&name, &out, quick),
         Command::Reproduce { out } => {
             std::fs::create_dir_all(&out)
                 .map_err(|e| Failure::io(format!("cannot create {}: {e}", out.display())))?;

@@ -6,74 +6,13 @@
 use super::{fx, model, trace, Claim, FigureOutput};
 use crate::analysis::attractors::ConvergenceOptions;
 use crate::analysis::default_method;
-use crate::analysis::fixed_points::{newton, NewtonOptions};
-use crate::analysis::fold::{alpha_bounds, continue_to_fold, FoldOptions};
-use crate::analysis::mean_shear::return_map;
+use crate::analysis::fold::alpha_bounds;
+use crate::analysis::mean_shear::{locking_window, return_map};
 use crate::analysis::response::{log_frequencies, sweep, CycleMeasures, Window};
 use crate::analysis::strobe::StroboscopicMap;
 use crate::figure::{Figure, Panel, Series};
 use crate::model::ShearProtocol;
 use rayon::prelude::*;
-
-/// The locking window of the period-1 fixed point with winding `k` around `f_guess`
-/// (eta = 8, gamma_m = 10, gamma_0 = 5): its two fold frequencies.
-fn locking_window(f_guess: f64, k: i64) -> Option<(f64, f64)> {
-    let method = default_method();
-    let fam = |f: f64| model(8.0, 10.0, 5.0, f);
-    let m = fam(f_guess);
-    let map = StroboscopicMap::new(&m, &method, 1.0 / f_guess);
-    let y = *map.iterate([0.3, 0.0], 300).ok()?.last()?;
-    // Newton is kept away from the near-sphere region (alpha < 0.05), where B ~ 1/alpha makes
-    // the map stiff and each period costs millions of steps; the TB cycles here have alpha > 0.1.
-    let bounds = (0.05, alpha_bounds().1);
-    let fp = newton(
-        &map,
-        y,
-        Some(k),
-        bounds,
-        &NewtonOptions {
-            max_iterations: 15,
-            ..NewtonOptions::default()
-        },
-    )
-    .ok()?;
-    let y0 = [fp.state[0], fp.state[1]];
-    let (lo, hi) = rayon::join(
-        || {
-            continue_to_fold(
-                &fam,
-                &method,
-                f_guess,
-                y0,
-                k,
-                bounds,
-                &FoldOptions {
-                    first_step: -1e-3,
-                    precision: 1e-6,
-                    f_bounds: (0.9 * f_guess, 1.1 * f_guess),
-                    ..FoldOptions::default()
-                },
-            )
-        },
-        || {
-            continue_to_fold(
-                &fam,
-                &method,
-                f_guess,
-                y0,
-                k,
-                bounds,
-                &FoldOptions {
-                    first_step: 1e-3,
-                    precision: 1e-6,
-                    f_bounds: (0.9 * f_guess, 1.1 * f_guess),
-                    ..FoldOptions::default()
-                },
-            )
-        },
-    );
-    Some((lo.frequency?, hi.frequency?))
-}
 
 pub(super) fn fig10(_tick: &(dyn Fn() + Sync)) -> FigureOutput {
     let mut pa = Panel::new(
@@ -138,32 +77,40 @@ pub(super) fn fig10(_tick: &(dyn Fn() + Sync)) -> FigureOutput {
         .with(Series::line("θ_{n+1} = θ_n − π", x1, y1).color(7))
         .with(Series::line("θ_{n+1} = θ_n − 2π", x2, y2).color(7));
     let mut claims = Vec::new();
-    for (label, paper, guess, k, lo_p, hi_p) in [
-        (
-            "f_TB = f",
-            "0.1522 < f/gamma_m < 0.1542",
-            1.532,
-            -1i64,
-            0.1522,
-            0.1542,
-        ),
-        (
-            "f_TB = 2 f",
-            "0.0764 < f/gamma_m < 0.0768",
-            0.766,
-            -2,
-            0.0764,
-            0.0768,
-        ),
+    // The paper's tumbling frequency f_TB counts two per pi-rotation of theta: its window
+    // "f_TB = f" is rho = -1/2 here (theta turns by -pi every two shear periods) and
+    // "f_TB = 2 f" is rho = -1 (a sweep of rho over f shows the plateaus at the paper's
+    // window centres with exactly these values: `cargo run --release --example rotation_sweep`).
+    let fam = |f: f64| model(8.0, 10.0, 5.0, f);
+    let method = default_method();
+    // Newton is kept away from the near-sphere region (alpha < 0.05), where B ~ 1/alpha makes
+    // the map stiff; the TB cycles here have alpha > 0.1.
+    let bounds = (0.05, alpha_bounds().1);
+    for (label, paper, centre, rotation, lo_p, hi_p) in [
+        ("f_TB = f (rho = -1/2)", "0.1522 < f/gamma_m < 0.1542", 0.1532, (-1i64, 2usize), 0.1522, 0.1542),
+        ("f_TB = 2 f (rho = -1)", "0.0764 < f/gamma_m < 0.0768", 0.0766, (-1, 1), 0.0764, 0.0768),
     ] {
-        let w = locking_window(guess, k);
+        let w = locking_window(&fam, &method, 10.0 * centre, [0.3, 0.0], rotation, 600, bounds, 1e-7);
+        let edges = w.as_ref().ok().and_then(|w| Some((w.low.frequency? / 10.0, w.high.frequency? / 10.0)));
         claims.push(Claim::new(
             &format!("Sec. VI: locking window {label}"),
             paper,
-            w.map_or("no locked fixed point found at the paper's window centre".into(), |(a, b)| format!("{} < f/gamma_m < {}", fx(a / 10.0, 5), fx(b / 10.0, 5))),
+            match (&w, edges) {
+                (_, Some((a, b))) => format!("{} < f/gamma_m < {} (width {:.1e})", fx(a, 5), fx(b, 5), b - a),
+                (Ok(w), None) => format!("locked at the centre; edges not found ({}; {})", w.low.status, w.high.status),
+                (Err(e), _) => e.clone(),
+            },
             "eta = 8, gamma_m = 10, gamma_0 = 5",
-            w.is_some_and(|(a, b)| (a / 10.0 - lo_p).abs() < 2e-4 && (b / 10.0 - hi_p).abs() < 2e-4),
-            "Newton for the period-1 fixed point with winding k (pi-rotations) at the window centre, folds by continuation in f (precision 1e-6)",
+            edges.is_some_and(|(a, b)| (a - lo_p).abs() < 2e-4 && (b - hi_p).abs() < 2e-4),
+            "locked cycle by Newton on P^m with winding n at the paper's window centre, edges as its folds by continuation in f (bracket 1e-8 in f/gamma_m; examples/rotation_sweep.rs, rho over f for 2000 periods after 1000, shows the same plateaus); agree = both edges within 2e-4 (2 units of the printed last digit). The paper counts f_TB = 2 x (pi-rotations per unit time) and does not say how it detected locking: a finite run reads a slow drift as locked (just outside our rho = -1/2 window |rho + 1/2| ~ 5e-4, one slip per ~1000 periods)",
+        ));
+        claims.push(Claim::new(
+            &format!("Sec. VI: centre of the locking window {label}"),
+            &fx(centre, 4),
+            edges.map_or("-".into(), |(a, b)| fx(0.5 * (a + b), 5)),
+            "eta = 8, gamma_m = 10, gamma_0 = 5",
+            edges.is_some_and(|(a, b)| (0.5 * (a + b) - centre).abs() < 1e-4),
+            "midpoint of the edges above against the midpoint of the paper's; agree = within 1e-4 (one unit of the printed last digit)",
         ));
     }
     claims.push(Claim::new(
@@ -251,7 +198,7 @@ pub(super) fn fig11(tick: &(dyn Fn() + Sync)) -> FigureOutput {
             "Sec. VI: low f, alpha max/min at t = 0.25/f and 0.75/f; high f at 0.5/f and 1/f",
             "0.25, 0.75 -> 0.5, 1.0",
             format!(
-                "f = {}: {}, {}; f = {}: {}, {}",
+                "f = {:.4}: {}, {}; f = {:.4}: {}, {}",
                 lo.f,
                 fx(lo.t_alpha_max, 3),
                 fx(lo.t_alpha_min, 3),
@@ -269,14 +216,22 @@ pub(super) fn fig11(tick: &(dyn Fn() + Sync)) -> FigureOutput {
         ));
         delays.push((gm, r, hi.f, hi.theta_delay - hi.alpha_delay));
     }
-    let d = delays[1].3 * 2.0 * std::f64::consts::PI;
+    let period_fraction = |x: f64| x.rem_euclid(1.0);
+    let (f_hi, frac) = (delays[1].2, period_fraction(delays[1].3));
     claims.push(Claim::new(
         "Sec. VI: the phase delay between alpha and theta approaches pi/4 as f/gamma_m increases",
-        "pi/4 = 0.785 rad",
-        format!("{} rad (theta delay - alpha delay, fundamental harmonic, f = {})", fx(d, 3), delays[1].2),
+        "pi/4 = 0.785 rad (1/8 period)",
+        format!(
+            "{} rad = {} period at f/gamma_m = {:.2} ({} and {} period for (gamma_m, gamma_0/gamma_m) = (2, 0.05), (1, 0.25))",
+            fx(frac * 2.0 * std::f64::consts::PI, 3),
+            fx(frac, 3),
+            f_hi / 2.0,
+            fx(period_fraction(delays[0].3), 3),
+            fx(period_fraction(delays[2].3), 3)
+        ),
         "eta = 1, gamma_m = 2, gamma_0/gamma_m = 0.25",
-        (d - std::f64::consts::FRAC_PI_4).abs() < 0.1,
-        "phase of the fundamental Fourier coefficient of alpha and of -theta behind sin(2 pi f t); MODEL.md notes the printed pi/4 depends on how a phase is counted",
+        (frac - 0.125).abs() < 0.02,
+        "phase of the fundamental Fourier coefficient of -theta minus that of alpha. Ours tends to a quarter period, as the linearisation predicts: at the TT fixed point -1 + B cos 2 theta_0 = 0, so theta responds to the shear only through alpha and lags it like an integral at high f. The printed pi/4 equals a quarter period only if a period counts pi (MODEL.md: depends on how a phase is counted)",
     ));
     let amps: Vec<f64> = (1..=19).map(|k| 0.1 * k as f64).collect();
     let mut pd = Panel::new("(d) max / min θ vs γ̇_0*, γ̇_m* = 2", "γ̇_0*", "θ/π");

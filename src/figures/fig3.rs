@@ -125,8 +125,11 @@ pub(super) fn fig3a(tick: &(dyn Fn() + Sync)) -> FigureOutput {
 pub(super) fn fig3b(tick: &(dyn Fn() + Sync)) -> FigureOutput {
     let etas = [0.5, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0];
     let method = default_method();
+    // precision 1e-6 (absolute): the folds reach f ~ 0.01, where a coarser bracket lets the
+    // continuation stall on a failed corrector and report a spurious fold (at 1e-4 it did for
+    // eta >= 6, gamma_0 = 1, whose branch in fact continues below f = 0.001)
     let opts = FoldOptions {
-        precision: 1e-4,
+        precision: 1e-6,
         ..FoldOptions::default()
     };
     let mut panel = Panel::new("(b) bifurcation to two limit cycles", "η_in*", "f_γ*");
@@ -151,12 +154,16 @@ pub(super) fn fig3b(tick: &(dyn Fn() + Sync)) -> FigureOutput {
                 "Sec. IV: the bifurcation frequency decreases with increasing eta_in",
                 "decreasing",
                 format!(
-                    "f_c(eta) = {:?}",
-                    fs.iter().map(|f| fx(*f, 4)).collect::<Vec<_>>()
+                    "f_c(eta = {}) = {}",
+                    etas.iter().map(|e| e.to_string()).collect::<Vec<_>>().join(", "),
+                    fs.iter()
+                        .map(|f| if f.is_finite() { fx(*f, 4) } else { "none above 0.001".into() })
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 ),
                 "gamma_0 = 1, eta = 0.5..8",
                 decreasing,
-                "fold continuation of the node around -pi/2",
+                "fold continuation of the node around -pi/2 (bracket 1e-6); agree = non-increasing (within 5%) over the etas with a fold; none = the branch continues below f = 0.001",
             ));
         }
         let label = format!("γ̇_0* = {g0}");
@@ -165,7 +172,8 @@ pub(super) fn fig3b(tick: &(dyn Fn() + Sync)) -> FigureOutput {
         } else {
             Series::dashed(label, etas.to_vec(), fs)
         };
-        panel = panel.with(s.color(k));
+        // the paper's colours: green gamma_0 = 0.1, red 1, blue 10
+        panel = panel.with(s.color([2, 1, 0][k]));
     }
     (
         Figure::new(

@@ -1,6 +1,7 @@
 //! Fig. 4: domains of attraction. For each frequency of a log grid, the initial angles
 //! theta_int (alpha_int = 0.325 at t = 0) are assigned to the attractor they reach; a point
-//! is drawn at (theta_int/pi, f) in the colour of the attractor's class.
+//! is drawn at (theta_int/pi, f) in the colour of the attractor's class (a second attractor of
+//! the same class in the same row in a colour of its own).
 
 use super::{model, Claim, FigureOutput};
 use crate::analysis::attractors::{find_attractors, initial_angles, AttractorOptions, CycleClass};
@@ -28,7 +29,10 @@ pub(super) fn fig4(name: &str, sets: &[(f64, f64)], tick: &(dyn Fn() + Sync)) ->
     );
     let mut claims = Vec::new();
     for &(g0, eta) in sets {
-        let mut pts: Vec<Vec<(f64, f64)>> = vec![Vec::new(); CLASSES.len() + 1];
+        // slots: the first attractor of each class, unconverged/failed, then a second (or
+        // later) attractor of each class in the same row, so coexisting cycles of one class
+        // show as separate domains
+        let mut pts: Vec<Vec<(f64, f64)>> = vec![Vec::new(); 2 * CLASSES.len() + 1];
         let mut second_at: Vec<(f64, bool)> = Vec::new();
         for &f in &freqs {
             let m = model(eta, 0.0, g0, f);
@@ -40,11 +44,13 @@ pub(super) fn fig4(name: &str, sets: &[(f64, f64)], tick: &(dyn Fn() + Sync)) ->
             second_at.push((f, t.attractors.len() >= 2));
             for (x, id) in &t.assignment {
                 let slot = if *id >= 0 {
-                    let c = t.attractors[*id as usize].class;
+                    let id = *id as usize;
+                    let c = t.attractors[id].class;
+                    let later = t.attractors[..id].iter().any(|a| a.class == c);
                     CLASSES
                         .iter()
                         .position(|(k, _)| *k == c)
-                        .unwrap_or(CLASSES.len())
+                        .map_or(CLASSES.len(), |i| if later { CLASSES.len() + 1 + i } else { i })
                 } else {
                     CLASSES.len()
                 };
@@ -54,15 +60,25 @@ pub(super) fn fig4(name: &str, sets: &[(f64, f64)], tick: &(dyn Fn() + Sync)) ->
         let mut panel = Panel::new(format!("(γ̇_0*, η_in*) = ({g0}, {eta})"), "θ_int/π", "f_γ*")
             .x_range(-0.5, 0.5);
         panel.log_y = true;
+        // colours: blue, red, green, orange for the classes, purple for unconverged, and
+        // cyan, pink, brown, cyan for a second TT-, TB-, SW-based or around -pi/2 cycle
+        const COLOURS: [usize; 9] = [0, 1, 2, 3, 4, 7, 6, 5, 7];
         for (k, p) in pts.iter().enumerate() {
-            let label = CLASSES.get(k).map_or("unconverged / failed", |c| c.1);
+            if p.is_empty() {
+                continue;
+            }
+            let label = match k {
+                k if k < CLASSES.len() => CLASSES[k].1.to_string(),
+                k if k == CLASSES.len() => "unconverged / failed".to_string(),
+                k => format!("{} (2nd cycle)", CLASSES[k - CLASSES.len() - 1].1),
+            };
             panel = panel.with(
                 Series::points(
                     label,
                     p.iter().map(|q| q.0).collect(),
                     p.iter().map(|q| q.1).collect(),
                 )
-                .color(k),
+                .color(COLOURS[k]),
             );
         }
         fig = fig.with(panel);

@@ -157,6 +157,7 @@ pub(super) fn fig5de() -> FigureOutput {
     let mut pd = Panel::new("(d) cycles around θ = 0, f_γ* = 0.25", "θ/π", "α_D");
     let mut pe = Panel::new("(e) cycles around θ = −π/2, f_γ* = 0.25", "θ/π", "α_D");
     let mut counts = Vec::new();
+    let mut fixed = Vec::new();
     for (k, &(g0, eta)) in [(3.0, 1.0), (6.0, 10.0), (8.0, 1.0)].iter().enumerate() {
         let m = model(eta, 0.0, g0, f);
         let map = StroboscopicMap::new(&m, &method, 1.0 / f);
@@ -166,6 +167,19 @@ pub(super) fn fig5de() -> FigureOutput {
             .collect();
         let t = find_attractors(&map, &m.shear, &init, &AttractorOptions::default(), &|| {});
         counts.push(format!("({g0},{eta}): {}", t.attractors.len()));
+        // evidence: every period-1 fixed point (stable or not) with its leading multiplier
+        let fps = find_fixed_points(&map, 0.325, alpha_bounds(), &SearchOptions::default());
+        fixed.push(format!(
+            "({g0},{eta}): {}",
+            fps.iter()
+                .map(|p| format!(
+                    "theta/pi {} |lambda| {}",
+                    fx(p.theta_over_pi, 3),
+                    fx(p.multipliers[0].hypot(p.multipliers_imag[0]), 4)
+                ))
+                .collect::<Vec<_>>()
+                .join("; ")
+        ));
         for a in &t.attractors {
             let y0 = [a.alpha, a.theta_over_pi * PI];
             if let Ok(d) = map.dense(y0, a.period, 400) {
@@ -187,7 +201,7 @@ pub(super) fn fig5de() -> FigureOutput {
         counts.join(", "),
         "f = 0.25, 16 initial angles at alpha = 0.325",
         counts.iter().all(|c| c.ends_with(": 2")),
-        "attractor search; a disagreement means the second cycle's fold lies above f = 0.25 in this model (see the fold line for gamma_0 = 10 in Fig. 3b)",
+        format!("attractor search; the period-1 fixed points by multi-start Newton: {}. In this model the second cycle (around -pi/2) of (3,1) and (8,1) appears only above f = 0.25 (the saddle-node of Fig. 3b's construction, `vesicle fold --eta 1 --amplitude 3`: f = 0.364; amplitude 8: 0.980); at (6,10) the second fixed point is marginally unstable (|lambda| ~ 1: the dynamics at eta = 10 is nearly time-reversible)", fixed.join(" / ")),
     )];
     (
         Figure::new(

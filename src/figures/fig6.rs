@@ -11,8 +11,10 @@ use crate::model::ShearProtocol;
 pub(super) fn fig6(tick: &(dyn Fn() + Sync)) -> FigureOutput {
     let freqs = log_frequencies(0.002, 1.0, 28);
     let method = default_method();
+    // at high f the TT-based cycle attracts slowly (leading multiplier near 1): at gamma_0 = 1,
+    // f = 1 the samples need ~10^4 periods to settle to the convergence tolerance
     let conv = ConvergenceOptions {
-        max_periods: 2000,
+        max_periods: 20000,
         ..ConvergenceOptions::default()
     };
     let mut pa = Panel::new("(a) max and min of α_D, η_in* = 1", "f_γ*", "α_D");
@@ -57,7 +59,7 @@ pub(super) fn fig6(tick: &(dyn Fn() + Sync)) -> FigureOutput {
         claims.push(Claim::new(
             "Sec. IV: low f, alpha max/min at t = 0.25/f and 0; high f, delayed towards 0.5/f and 0.25/f",
             "0.25, 0 -> 0.5, 0.25",
-            format!("f = {}: {}, {}; f = {}: {}, {}", lo.f, fx(lo.t_alpha_max, 3), fx(lo.t_alpha_min, 3), hi.f, fx(hi.t_alpha_max, 3), fx(hi.t_alpha_min, 3)),
+            format!("f = {:.4}: {}, {}; f = {:.4}: {}, {}", lo.f, fx(lo.t_alpha_max, 3), fx(lo.t_alpha_min, 3), hi.f, fx(hi.t_alpha_max, 3), fx(hi.t_alpha_min, 3)),
             &format!("gamma_0 = {g0}, eta = 1, TT-based cycle from (0.325, 0)"),
             (lo.t_alpha_max - 0.25).abs() < 0.05 && lo.t_alpha_min.min(0.5 - lo.t_alpha_min) < 0.05 && (hi.t_alpha_max - 0.5).abs() < 0.07 && (hi.t_alpha_min - 0.25).abs() < 0.07,
             "extrema on 400 samples per period with parabolic refinement, window 0 <= t f <= 0.5",

@@ -1,7 +1,7 @@
 //! Figs. 7-9: TB- and SW-based cycles at gamma_0 = 10: time evolutions (Figs. 7, 9) and the
 //! frequency response with increasing and decreasing f (hysteresis, Fig. 8).
 
-use super::{model, trace, Claim, FigureOutput};
+use super::{fx, model, trace, Claim, FigureOutput};
 use crate::analysis::attractors::{
     find_attractors, initial_angles, AttractorOptions, ConvergenceOptions,
 };
@@ -46,10 +46,11 @@ pub(super) fn fig7() -> FigureOutput {
 }
 
 pub(super) fn fig8(tick: &(dyn Fn() + Sync)) -> FigureOutput {
-    let freqs = log_frequencies(0.005, 0.3, 24);
+    // 80 frequencies: the windows where two cycles coexist are narrow (Sec. V)
+    let freqs = log_frequencies(0.005, 0.3, 80);
     let method = default_method();
     let conv = ConvergenceOptions {
-        max_periods: 600,
+        max_periods: 3000,
         ..ConvergenceOptions::default()
     };
     let run = |eta: f64, up: bool| -> Vec<CycleMeasures> {
@@ -188,20 +189,22 @@ pub(super) fn fig8(tick: &(dyn Fn() + Sync)) -> FigureOutput {
     (Figure::new("fig8", "Fig. 8: frequency response of SW (10, 6) and TB (10, 8) cycles, increasing (solid) and decreasing (dashed) f", 3).with(pa).with(pb).with(pc), claims)
 }
 
-pub(super) fn fig9() -> FigureOutput {
+pub(super) fn fig9(tick: &(dyn Fn() + Sync)) -> FigureOutput {
     let method = default_method();
     let mut panels = Vec::new();
     let mut claims = Vec::new();
     for &f in &[0.01, 0.02] {
         let m = model(6.0, 0.0, 10.0, f);
         let map = StroboscopicMap::new(&m, &method, 1.0 / f);
-        let init: Vec<(f64, [f64; 2])> = initial_angles(12)
+        // 48 angles: the second SW cycle at f = 0.01 has a basin of ~4% of the initial angles
+        // (two of 48), which a coarser grid misses
+        let init: Vec<(f64, [f64; 2])> = initial_angles(48)
             .into_iter()
             .map(|x| (x, [0.325, x * PI]))
             .collect();
         let mut opts = AttractorOptions::default();
-        opts.convergence.max_periods = 600;
-        let t = find_attractors(&map, &m.shear, &init, &opts, &|| {});
+        opts.convergence.max_periods = 3000;
+        let t = find_attractors(&map, &m.shear, &init, &opts, tick);
         let mut pa = Panel::new(format!("α_D, SW (10, 6), f_γ* = {f}"), "t f_γ", "α_D");
         let mut pt = Panel::new(format!("θ, f_γ* = {f}"), "t f_γ", "θ/π");
         for (k, a) in t.attractors.iter().take(3).enumerate() {
@@ -228,14 +231,19 @@ pub(super) fn fig9() -> FigureOutput {
                 "Fig. 9a-c: two coexisting limit cycles in the SW phase at (10, 6), f = 0.01",
                 "2",
                 format!(
-                    "{} (unconverged {}, failed {:?})",
+                    "{} (basins {}; unconverged {}, failed {:?})",
                     t.attractors.len(),
+                    t.attractors
+                        .iter()
+                        .map(|a| fx(a.basin_fraction, 3))
+                        .collect::<Vec<_>>()
+                        .join(", "),
                     t.unconverged,
                     t.failed
                 ),
-                "gamma_0 = 10, eta = 6, f = 0.01, 12 initial angles at alpha = 0.325",
+                "gamma_0 = 10, eta = 6, f = 0.01, 48 initial angles at alpha = 0.325",
                 t.attractors.len() == 2,
-                "attractor search, cap 600 periods",
+                "attractor search, cap 3000 periods",
             ));
         }
         panels.push(pa);

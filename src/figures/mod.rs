@@ -1,10 +1,11 @@
-//! The paper's figures of Secs. III-VI, each computed by the analyses and drawn with
+//! The paper's figures of Secs. III-VII, each computed by the analyses and drawn with
 //! [`crate::figure`], and the claims table of `vesicle reproduce`.
 //!
 //! Every figure function returns the [`Figure`] and the [`Claim`]s it checks: a printed
 //! value of the paper, ours, the parameters, whether they agree and the evidence.
 
 mod fig10_11;
+mod fig12_13;
 mod fig2;
 mod fig3;
 mod fig4;
@@ -63,6 +64,14 @@ pub type FigureOutput = (Figure, Vec<Claim>);
 /// The figure names, in paper order, with a one-line description.
 pub const FIGURES: &[(&str, &str)] = &[
     (
+        "2a",
+        "steady-flow phase diagram in (S, Lambda) at V* = 0.85, 0.9, 0.95",
+    ),
+    (
+        "2b",
+        "KS tank-treading angle vs V* and Delta_S, with the small-Delta_S limit",
+    ),
+    (
         "2c",
         "steady flow, fixed shape: theta_0 and angular velocities vs eta_in",
     ),
@@ -95,12 +104,44 @@ pub const FIGURES: &[(&str, &str)] = &[
     ("9", "SW limit cycles at (10,6)"),
     ("10", "finite mean shear: cycles, trajectories, return map"),
     ("11", "finite mean shear: frequency and amplitude response"),
+    (
+        "fits",
+        "not in the paper: the V* = 0.9 fit functions against the computed geometry",
+    ),
+    (
+        "12",
+        "thermal noise, fixed TT shape: distributions and widths vs chi",
+    ),
+    (
+        "13",
+        "thermal noise, solid ellipsoid (Jeffery): distributions and widths vs chi",
+    ),
 ];
 
-/// Computes one figure by name.
-pub fn build(name: &str, tick: &(dyn Fn() + Sync)) -> Option<FigureOutput> {
-    Some(match name {
+/// Why [`build`] produced no figure.
+#[derive(Debug, thiserror::Error)]
+pub enum BuildError {
+    /// No figure of that name.
+    #[error("unknown figure {0:?}: one of {names}", names = FIGURES.iter().map(|f| f.0).collect::<Vec<_>>().join(", "))]
+    Unknown(String),
+    /// A solver failed on one of the figure's points (the message names it).
+    #[error("figure {figure}: {message}")]
+    Failed {
+        /// The figure.
+        figure: String,
+        /// What failed, and where.
+        message: String,
+    },
+}
+
+/// Computes one figure by name. `quick` (Figs. 12-13 only) uses fewer ensemble paths and a
+/// shorter Peclet range, for a quick look; `tick` is called as work is done (progress).
+pub fn build(name: &str, quick: bool, tick: &(dyn Fn() + Sync)) -> Result<FigureOutput, BuildError> {
+    Ok(match name {
+        "2a" => fig2::fig2a(tick),
+        "2b" => fig2::fig2b(),
         "2c" => fig2::fig2c(),
+        "fits" => fig2::fits(),
         "3a" => fig3::fig3a(tick),
         "3b" => fig3::fig3b(tick),
         "4a" => fig4::fig4("4a", &[(1.0, 1.0), (1.0, 6.0), (10.0, 8.0)], tick),
@@ -112,10 +153,21 @@ pub fn build(name: &str, tick: &(dyn Fn() + Sync)) -> Option<FigureOutput> {
         "6" => fig6::fig6(tick),
         "7" => fig7_9::fig7(),
         "8" => fig7_9::fig8(tick),
-        "9" => fig7_9::fig9(),
+        "9" => fig7_9::fig9(tick),
         "10" => fig10_11::fig10(tick),
         "11" => fig10_11::fig11(tick),
-        _ => return None,
+        "12" | "13" => {
+            let out = if name == "12" {
+                fig12_13::fig12(quick, tick)
+            } else {
+                fig12_13::fig13(quick, tick)
+            };
+            out.map_err(|message| BuildError::Failed {
+                figure: name.into(),
+                message,
+            })?
+        }
+        _ => return Err(BuildError::Unknown(name.into())),
     })
 }
 

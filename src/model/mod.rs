@@ -330,6 +330,31 @@ pub fn tank_treading_angle(b: f64) -> Option<f64> {
     (b >= 1.0).then(|| 0.5 * (1.0 / b).acos())
 }
 
+/// The low-shear TT-TB transition: the interior viscosity `eta_c` with `B(alpha_0; eta_c,
+/// eta_mb) = 1` at the rest shape (B decreases with eta_in), by bisection on `[0, 1e4]` to
+/// rounding; `None` when the rest shape tumbles already at `eta_in = 0` or still
+/// tank-treads at `1e4`.
+pub fn critical_viscosity<S: ShapeFunctions + ?Sized>(shape: &S, eta_mb: f64) -> Option<f64> {
+    let a0 = shape.alpha_rest();
+    let b = |eta_in: f64| tumbling_factor(shape, Viscosities { eta_in, eta_mb }, a0).value;
+    let (mut lo, mut hi) = (0.0, 1e4);
+    if !(b(lo) > 1.0 && b(hi) < 1.0) {
+        return None;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if b(mid) > 1.0 {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    Some(0.5 * (lo + hi))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -351,17 +376,10 @@ mod tests {
         assert!((theta0 - 0.150).abs() < 5e-4, "theta0/pi = {theta0}");
         let jeff = FixedShape::jeffery(&PaperFitV09, ShearProtocol::steady(1.0)).b;
         assert!((jeff - 0.588).abs() < 5e-4, "Jeffery B = {jeff}");
-        // eta_c: B(alpha_0; eta_c) = 1, by bisection (B decreases with eta).
-        let (mut lo, mut hi) = (1.0, 20.0);
-        for _ in 0..100 {
-            let mid = 0.5 * (lo + hi);
-            if tumbling_factor(&PaperFitV09, eta(mid), a0).value > 1.0 {
-                lo = mid
-            } else {
-                hi = mid
-            }
-        }
-        assert!((lo - 5.27).abs() < 5e-3, "eta_c = {lo}");
+        // eta_c: B(alpha_0; eta_c) = 1 (MODEL.md: 5.27)
+        let eta_c = critical_viscosity(&PaperFitV09, 0.0).unwrap();
+        assert!((eta_c - 5.27).abs() < 5e-3, "eta_c = {eta_c}");
+        assert!((tumbling_factor(&PaperFitV09, eta(eta_c), a0).value - 1.0).abs() < 1e-12);
     }
 
     #[test]

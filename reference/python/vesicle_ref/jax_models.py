@@ -1,4 +1,4 @@
-"""The three KS vector fields in JAX (float64), in diffrax's ``f(t, y, args)`` form.
+"""The KS vector fields in JAX (float64), in diffrax's ``f(t, y, args)`` form.
 
 The formulas are the ones in `models` (called with ``xp=jax.numpy``), so the SciPy and
 diffrax references integrate the same expressions. ``args`` is `models.Model.parameters`,
@@ -17,8 +17,8 @@ import jax.numpy as jnp  # noqa: E402  (after the x64 switch, on purpose)
 from . import models  # noqa: E402
 
 
-def deformable_vector_field(t, y, args):
-    """[d alpha/dt, d theta/dt] of the deformable model; NaN outside 0 < alpha < alpha_max.
+def _guarded(rates, t, y, args, alpha_max):
+    """[d alpha/dt, d theta/dt] of ``rates``; NaN outside 0 < alpha < alpha_max.
 
     The NaN makes diffrax reject the step (it treats a NaN error estimate as infinite) and
     shrink it, rather than continue with a meaningless state; a trajectory that really
@@ -27,10 +27,24 @@ def deformable_vector_field(t, y, args):
     nor derivative produces a NaN that JAX would propagate through ``where``.
     """
     alpha, theta = y[0], y[1]
-    inside = (alpha > 0.0) & (alpha < models.ALPHA_MAX)
-    safe_alpha = jnp.where(inside, alpha, 0.5 * models.ALPHA_MAX)
-    rates = jnp.stack(models.deformable_rates(t, safe_alpha, theta, args, jnp))
+    inside = (alpha > 0.0) & (alpha < alpha_max)
+    safe_alpha = jnp.where(inside, alpha, 0.5 * alpha_max)
+    rates = jnp.stack(rates(t, safe_alpha, theta, args, jnp))
     return jnp.where(inside, rates, jnp.nan)
+
+
+def deformable_vector_field(t, y, args):
+    """The deformable model with the V* = 0.9 fit functions (`models.deformable_rates`)."""
+    return _guarded(models.deformable_rates, t, y, args, models.ALPHA_MAX)
+
+
+def ellipsoid_vector_field(t, y, args):
+    """The deformable model with ellipsoid shape functions (`models.ellipsoid_rates`).
+
+    The Chebyshev tables travel in ``args`` (alpha_max at index `models.TABLE_OFFSET`), so
+    one compiled solve serves every reduced volume.
+    """
+    return _guarded(models.ellipsoid_rates, t, y, args, args[models.TABLE_OFFSET])
 
 
 def fixed_shape_vector_field(t, y, args):
@@ -38,9 +52,10 @@ def fixed_shape_vector_field(t, y, args):
     return jnp.stack([models.fixed_shape_rate(t, y[0], args, jnp)])
 
 
-#: Vector field of each model kind (rigid and jeffery differ only in their B).
+#: Vector field by `models.Model.field` (rigid and jeffery differ only in their B).
 VECTOR_FIELDS = {
     "deformable": deformable_vector_field,
+    "deformable-ellipsoid": ellipsoid_vector_field,
     "rigid": fixed_shape_vector_field,
     "jeffery": fixed_shape_vector_field,
 }

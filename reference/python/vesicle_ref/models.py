@@ -11,6 +11,9 @@ corrections: the sign of the fit S and c = A0 / V*):
     d alpha/dt = (1 - (alpha/alpha_max)^2) * (c S(alpha) + gamma(t) A1 sin 2 theta)
     gamma(t)   = gamma_m + gamma_0 sin(2 pi f t)
 
+B = f0 (f1 + 1/(f1 (1 + f2 (eta_in - 1) + f2 f3 eta_mb))), A1 = 30/(32 + 23 eta_in + 16 eta_mb)
+and c = 45/(8 pi (32 + 23 eta_in + 16 eta_mb) V*) (MODEL.md "Equations").
+
 Three models share these formulas:
 
 - ``deformable``: state ``[alpha, theta]``, both equations.
@@ -19,8 +22,15 @@ Three models share these formulas:
 - ``jeffery``: state ``[theta]``; Jeffery's solid ellipsoid, the limit eta_in -> infinity
   of the rigid model: B = f0(alpha_0) f1(alpha_0).
 
-Only the paper's fit functions for V* = 0.9 and eta_mb* = 0 are implemented (the general-V*
-geometry and the membrane-viscosity factor f3 are not), so `Vesicle` rejects other values.
+Two sources of the shape functions S(alpha), f2(alpha), f3(alpha) and alpha_max
+(``vesicle.shape_functions``, as in the Rust kernel):
+
+- ``paper-fit``: the paper's fits for V* = 0.9 (below); eta_mb must be 0 (they have no f3).
+  The default when V* == 0.9 and eta_mb == 0.
+- ``ellipsoid``: computed from the ellipsoid family of any V* in [0.6, 0.99] and
+  interpolated (`geometry.ShapeTables`); the default otherwise. The deformable model's
+  parameter vector then carries the table (`geometry.table_values` reads it), so its
+  formulas stay plain arithmetic in ``xp`` and one compiled diffrax solve serves every V*.
 
 Every formula takes an array namespace ``xp`` (``numpy`` by default, ``math`` for fast
 scalar evaluation, ``jax.numpy`` in `jax_models`), so the three models are written once and
@@ -36,14 +46,19 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from . import geometry
+
 #: Largest Taylor deformation of the V* = 0.9 fit; S(alpha) diverges there.
 ALPHA_MAX = 0.356
-#: The only reduced volume whose fit functions are implemented.
-SUPPORTED_REDUCED_VOLUME = 0.9
-#: The only membrane viscosity implemented (f3 and E_s are not).
-SUPPORTED_ETA_MB = 0.0
+#: The reduced volume the paper's fit functions describe.
+PAPER_FIT_REDUCED_VOLUME = 0.9
 #: The three model kinds, in the order `vesicle.shape` names them.
 MODEL_KINDS = ("deformable", "rigid", "jeffery")
+#: The sources of S, f2, f3 that `vesicle.shape_functions` names.
+SHAPE_FUNCTIONS = ("paper-fit", "ellipsoid")
+#: Index of the table vector (`geometry.ShapeTables.vector`) in the parameters of the
+#: deformable model with ellipsoid shape functions (after eta_in, c, A1, flow, eta_mb).
+TABLE_OFFSET = 7
 
 
 # --------------------------------------------------------------------------------------
@@ -105,29 +120,50 @@ def f2_derivative(alpha, xp=np):
     return 1.2 * alpha + 84.0 * alpha**5 + 124.0 * xp.exp(124.0 * (alpha - 0.39))
 
 
-def tank_treading_factor(alpha, eta_in, xp=np):
-    """The KS factor B of Eq. (KS-B) at eta_mb* = 0 (so the f2 f3 eta_mb term is absent).
+def ks_factor(alpha, d):
+    """The KS factor B of Eq. (KS-B) given its viscous denominator D:
 
-        B = f0 (f1 + 1 / (f1 (1 + f2 (eta_in - 1))))
+        B = f0 (f1 + 1 / (f1 D)),   D = 1 + f2 (eta_in - 1) + f2 f3 eta_mb.
 
     B > 1 gives a tank-treading fixed point theta = arccos(1/B) / 2; B < 1 tumbling.
     """
     fo, fi = f0(alpha), f1(alpha)
-    return fo * (fi + 1.0 / (fi * (1.0 + f2(alpha, xp) * (eta_in - 1.0))))
+    return fo * (fi + 1.0 / (fi * d))
+
+
+def ks_factor_derivative(alpha, d, dd):
+    """dB/d alpha of `ks_factor` given D and dD/d alpha, by the product and quotient rules.
+
+    With q = 1 / (f1 D):  dB/d alpha = f0' (f1 + q) + f0 (f1' - q^2 (f1' D + f1 D')).
+    """
+    fo, fi = f0(alpha), f1(alpha)
+    q = 1.0 / (fi * d)
+    dfi = f1_derivative(alpha)
+    return f0_derivative(alpha) * (fi + q) + fo * (dfi - q**2 * (dfi * d + fi * dd))
+
+
+def viscous_denominator(f2_value, f3_value, eta_in, eta_mb):
+    """D = 1 + f2 (eta_in - 1) + f2 f3 eta_mb of Eq. (KS-B)."""
+    return 1.0 + f2_value * (eta_in - 1.0) + f2_value * f3_value * eta_mb
+
+
+def viscous_denominator_derivative(f2_value, df2, f3_value, df3, eta_in, eta_mb):
+    """dD/d alpha = f2' (eta_in - 1) + (f2' f3 + f2 f3') eta_mb."""
+    return df2 * (eta_in - 1.0) + (df2 * f3_value + f2_value * df3) * eta_mb
+
+
+def tank_treading_factor(alpha, eta_in, xp=np):
+    """B of the V* = 0.9 fit, at eta_mb* = 0 (the fits have no f3):
+
+        B = f0 (f1 + 1 / (f1 (1 + f2 (eta_in - 1))))
+    """
+    return ks_factor(alpha, 1.0 + f2(alpha, xp) * (eta_in - 1.0))
 
 
 def tank_treading_factor_derivative(alpha, eta_in, xp=np):
-    """dB/d alpha of `tank_treading_factor`, by the product and quotient rules.
-
-    With D = 1 + f2 (eta_in - 1) and q = 1 / (f1 D):
-        dB/d alpha = f0' (f1 + q) + f0 (f1' - q^2 (f1' D + f1 f2' (eta_in - 1)))
-    """
-    fo, fi = f0(alpha), f1(alpha)
+    """dB/d alpha of `tank_treading_factor`: `ks_factor_derivative` with D' = f2' (eta_in - 1)."""
     d = 1.0 + f2(alpha, xp) * (eta_in - 1.0)
-    q = 1.0 / (fi * d)
-    dfi = f1_derivative(alpha)
-    dd = f2_derivative(alpha, xp) * (eta_in - 1.0)
-    return f0_derivative(alpha) * (fi + q) + fo * (dfi - q**2 * (dfi * d + fi * dd))
+    return ks_factor_derivative(alpha, d, f2_derivative(alpha, xp) * (eta_in - 1.0))
 
 
 def jeffery_factor(alpha):
@@ -151,9 +187,9 @@ def shear_coefficient(eta_in, eta_mb):
     return 30.0 / (32.0 + 23.0 * eta_in + 16.0 * eta_mb)
 
 
-def wall_factor(alpha):
+def wall_factor(alpha, alpha_max):
     """Factor W = 1 - (alpha/alpha_max)^2 of Eq. (ald), which stops alpha at alpha_max."""
-    return 1.0 - (alpha / ALPHA_MAX) ** 2
+    return 1.0 - (alpha / alpha_max) ** 2
 
 
 @functools.lru_cache(maxsize=None)
@@ -187,13 +223,34 @@ def theta_rate(theta, b, gamma, xp=np):
     return 0.5 * gamma * (-1.0 + b * xp.cos(2.0 * theta))
 
 
-def alpha_rate(alpha, theta, gamma, c, a1, xp=np):
-    """Eq. (ald): d alpha/dt = (1 - (alpha/alpha_max)^2) (c S(alpha) + gamma A1 sin 2 theta)."""
-    return wall_factor(alpha) * (c * restoring_force(alpha, xp) + gamma * a1 * xp.sin(2.0 * theta))
+def alpha_rate(alpha, theta, gamma, s, c, a1, alpha_max, xp=np):
+    """Eq. (ald) given S = S(alpha):
+
+        d alpha/dt = (1 - (alpha/alpha_max)^2) (c S + gamma A1 sin 2 theta)
+    """
+    return wall_factor(alpha, alpha_max) * (c * s + gamma * a1 * xp.sin(2.0 * theta))
+
+
+def rates_jacobian(alpha, theta, gamma, s, ds, b, db, c, a1, alpha_max, xp=np):
+    """Jacobian [[d alpha'/d alpha, d alpha'/d theta], [d theta'/d alpha, d theta'/d theta]]
+    of Eqs. (ald) and (thetb), given S, S' = dS/d alpha, B and B' = dB/d alpha at alpha:
+
+    d alpha'/d alpha = W' (c S + gamma A1 sin 2 theta) + W c S',   W' = -2 alpha / alpha_max^2
+    d alpha'/d theta = 2 W gamma A1 cos 2 theta
+    d theta'/d alpha = gamma/2 B' cos 2 theta
+    d theta'/d theta = -gamma B sin 2 theta
+    """
+    sin2, cos2 = xp.sin(2.0 * theta), xp.cos(2.0 * theta)
+    w = wall_factor(alpha, alpha_max)
+    dw = -2.0 * alpha / alpha_max**2
+    return (
+        (dw * (c * s + gamma * a1 * sin2) + w * c * ds, 2.0 * w * gamma * a1 * cos2),
+        (0.5 * gamma * db * cos2, -gamma * b * sin2),
+    )
 
 
 def deformable_rates(t, alpha, theta, p, xp=np):
-    """(d alpha/dt, d theta/dt) of the deformable model.
+    """(d alpha/dt, d theta/dt) of the deformable model with the V* = 0.9 fit functions.
 
     ``p = (eta_in, c, A1, gamma_m, gamma_0, f)``, the vector `Model.parameters` builds.
     Valid only for 0 < alpha < alpha_max; the callers check the domain.
@@ -201,32 +258,57 @@ def deformable_rates(t, alpha, theta, p, xp=np):
     eta_in, c, a1, mean, amplitude, frequency = p
     gamma = shear_rate(t, mean, amplitude, frequency, xp)
     b = tank_treading_factor(alpha, eta_in, xp)
-    return alpha_rate(alpha, theta, gamma, c, a1, xp), theta_rate(theta, b, gamma, xp)
+    s = restoring_force(alpha, xp)
+    return alpha_rate(alpha, theta, gamma, s, c, a1, ALPHA_MAX, xp), theta_rate(theta, b, gamma, xp)
 
 
 def deformable_jacobian(t, alpha, theta, p, xp=np):
-    """Jacobian [[d alpha'/d alpha, d alpha'/d theta], [d theta'/d alpha, d theta'/d theta]].
-
-    d alpha'/d alpha = W' (c S + gamma A1 sin 2 theta) + W c S',   W' = -2 alpha / alpha_max^2
-    d alpha'/d theta = 2 W gamma A1 cos 2 theta
-    d theta'/d alpha = gamma/2 B' cos 2 theta
-    d theta'/d theta = -gamma B sin 2 theta
-    """
+    """`rates_jacobian` of `deformable_rates` (the V* = 0.9 fits)."""
     eta_in, c, a1, mean, amplitude, frequency = p
     gamma = shear_rate(t, mean, amplitude, frequency, xp)
-    sin2, cos2 = xp.sin(2.0 * theta), xp.cos(2.0 * theta)
-    w = wall_factor(alpha)
-    dw = -2.0 * alpha / ALPHA_MAX**2
+    return rates_jacobian(
+        alpha,
+        theta,
+        gamma,
+        restoring_force(alpha, xp),
+        restoring_force_derivative(alpha),
+        tank_treading_factor(alpha, eta_in, xp),
+        tank_treading_factor_derivative(alpha, eta_in, xp),
+        c,
+        a1,
+        ALPHA_MAX,
+        xp,
+    )
+
+
+def ellipsoid_rates(t, alpha, theta, p, xp=np):
+    """(d alpha/dt, d theta/dt) of the deformable model with ellipsoid shape functions.
+
+    ``p = (eta_in, c, A1, gamma_m, gamma_0, f, eta_mb, *table)``: the table vector
+    (`geometry.ShapeTables.vector`, alpha_max first) from index TABLE_OFFSET on.
+    """
+    eta_in, c, a1, mean, amplitude, frequency, eta_mb = p[:TABLE_OFFSET]
+    table = p[TABLE_OFFSET:]
+    gamma = shear_rate(t, mean, amplitude, frequency, xp)
+    s, f2_value, f3_value = geometry.table_values(alpha, table, xp)
+    b = ks_factor(alpha, viscous_denominator(f2_value, f3_value, eta_in, eta_mb))
     return (
-        (
-            dw * (c * restoring_force(alpha, xp) + gamma * a1 * sin2)
-            + w * c * restoring_force_derivative(alpha),
-            2.0 * w * gamma * a1 * cos2,
-        ),
-        (
-            0.5 * gamma * tank_treading_factor_derivative(alpha, eta_in, xp) * cos2,
-            -gamma * tank_treading_factor(alpha, eta_in, xp) * sin2,
-        ),
+        alpha_rate(alpha, theta, gamma, s, c, a1, table[0], xp),
+        theta_rate(theta, b, gamma, xp),
+    )
+
+
+def ellipsoid_jacobian(t, alpha, theta, p, xp=np):
+    """`rates_jacobian` of `ellipsoid_rates` (table slopes from `geometry`)."""
+    eta_in, c, a1, mean, amplitude, frequency, eta_mb = p[:TABLE_OFFSET]
+    table = p[TABLE_OFFSET:]
+    gamma = shear_rate(t, mean, amplitude, frequency, xp)
+    s, ds, f2_value, df2, f3_value, df3 = geometry.table_values_and_slopes(alpha, table, xp)
+    d = viscous_denominator(f2_value, f3_value, eta_in, eta_mb)
+    dd = viscous_denominator_derivative(f2_value, df2, f3_value, df3, eta_in, eta_mb)
+    return rates_jacobian(
+        alpha, theta, gamma, s, ds, ks_factor(alpha, d), ks_factor_derivative(alpha, d, dd),
+        c, a1, table[0], xp,
     )
 
 
@@ -252,30 +334,53 @@ def fixed_shape_jacobian(t, theta, p, xp=np):
 
 @dataclass(frozen=True)
 class Vesicle:
-    """Vesicle parameters: V*, eta_in* = eta_in/eta_0, eta_mb*, and the model kind."""
+    """Vesicle parameters: V*, eta_in* = eta_in/eta_0, eta_mb*, the model kind and the source
+    of the shape functions.
+
+    ``shape_functions`` None selects the default, as the Rust kernel does: "paper-fit" when
+    V* == 0.9 and eta_mb == 0, else "ellipsoid"; after construction it holds the choice.
+    "paper-fit" requires V* = 0.9 and eta_mb = 0 (the fits describe V* = 0.9 and have no f3).
+    """
 
     reduced_volume: float
     eta_in: float
     eta_mb: float
     shape: str
+    shape_functions: str | None = None
 
     def __post_init__(self):
-        if self.reduced_volume != SUPPORTED_REDUCED_VOLUME:
-            raise ValueError(
-                f"vesicle.reduced_volume = {self.reduced_volume!r} is not supported: the "
-                f"reference has the fit functions of V* = {SUPPORTED_REDUCED_VOLUME} only"
-            )
-        if self.eta_mb != SUPPORTED_ETA_MB:
-            raise ValueError(
-                f"vesicle.eta_mb = {self.eta_mb!r} is not supported: the reference has "
-                f"eta_mb = {SUPPORTED_ETA_MB} only (no f3 / E_s)"
-            )
+        v, eta_mb = self.reduced_volume, self.eta_mb
+        lo, hi = geometry.MIN_REDUCED_VOLUME, geometry.MAX_REDUCED_VOLUME
+        if not (math.isfinite(v) and lo <= v <= hi):
+            raise ValueError(f"vesicle.reduced_volume = {v!r} must be in [{lo}, {hi}]")
         if not (math.isfinite(self.eta_in) and self.eta_in > 0.0):
             raise ValueError(f"vesicle.eta_in = {self.eta_in!r} must be finite and > 0")
+        if not (math.isfinite(eta_mb) and eta_mb >= 0.0):
+            raise ValueError(f"vesicle.eta_mb = {eta_mb!r} must be finite and >= 0")
         if self.shape not in MODEL_KINDS:
             raise ValueError(
                 f"vesicle.shape = {self.shape!r} is not one of {', '.join(MODEL_KINDS)}"
             )
+        source = self.shape_functions
+        if source is None:
+            paper = v == PAPER_FIT_REDUCED_VOLUME and eta_mb == 0.0
+            source = "paper-fit" if paper else "ellipsoid"
+        if source not in SHAPE_FUNCTIONS:
+            raise ValueError(
+                f"vesicle.shape_functions = {source!r} is not one of {', '.join(SHAPE_FUNCTIONS)}"
+            )
+        if source == "paper-fit" and v != PAPER_FIT_REDUCED_VOLUME:
+            raise ValueError(
+                f"vesicle.reduced_volume = {v!r} must be {PAPER_FIT_REDUCED_VOLUME} with "
+                "vesicle.shape_functions = paper-fit (the paper's fits describe V* = 0.9 only;"
+                ' use "ellipsoid")'
+            )
+        if source == "paper-fit" and eta_mb != 0.0:
+            raise ValueError(
+                f"vesicle.eta_mb = {eta_mb!r} must be 0 with vesicle.shape_functions = "
+                'paper-fit (the fits have no membrane-viscosity factor f3; use "ellipsoid")'
+            )
+        object.__setattr__(self, "shape_functions", source)
 
 
 @dataclass(frozen=True)
@@ -298,30 +403,61 @@ class Shear:
 class Model:
     """One of the three models with its parameters fixed.
 
-    `parameters` is the float64 vector the right-hand side takes (see `deformable_rates`
-    and `fixed_shape_rate`); keeping parameters out of the function lets the diffrax
-    reference compile once per model kind and reuse it for every scene.
+    `parameters` is the float64 vector the right-hand side takes (see `deformable_rates`,
+    `ellipsoid_rates` and `fixed_shape_rate`); keeping parameters out of the function lets
+    the diffrax reference compile once per vector field (`field`) and reuse it for every
+    scene, whatever its V*.
     """
 
     kind: str
     parameters: np.ndarray
     #: alpha of the frozen shape (rigid, jeffery); None for the deformable model.
     fixed_alpha: float | None
+    #: "paper-fit" or "ellipsoid" (`Vesicle.shape_functions`).
+    shape_functions: str = "paper-fit"
+    #: Upper end of the domain of alpha (the fold of the shape family).
+    alpha_max: float = ALPHA_MAX
 
     @staticmethod
     def build(vesicle: Vesicle, shear: Shear) -> "Model":
-        """The model `vesicle.shape` names, with c, A1 or the constant B worked out."""
+        """The model `vesicle.shape` names, with c, A1 or the constant B worked out.
+
+        Rigid: B = B(alpha_0) of the selected shape functions (with the f2 f3 eta_mb term);
+        Jeffery: B = f0 f1 at alpha_0. The paper-fit path is the original one, unchanged.
+        """
         flow = (shear.mean, shear.amplitude, shear.frequency)
+        source = vesicle.shape_functions
+        tables = geometry.shape_tables(vesicle.reduced_volume) if source == "ellipsoid" else None
+        alpha_max = ALPHA_MAX if tables is None else tables.alpha_max
         if vesicle.shape == "deformable":
             c = relaxation_coefficient(vesicle.eta_in, vesicle.eta_mb, vesicle.reduced_volume)
             a1 = shear_coefficient(vesicle.eta_in, vesicle.eta_mb)
-            return Model("deformable", np.array((vesicle.eta_in, c, a1) + flow), None)
-        alpha_0 = rest_shape()
-        if vesicle.shape == "rigid":
-            b = tank_treading_factor(alpha_0, vesicle.eta_in)
+            parameters = (vesicle.eta_in, c, a1) + flow
+            if tables is not None:
+                parameters += (vesicle.eta_mb,) + tables.vector
+            return Model("deformable", np.array(parameters), None, source, alpha_max)
+        if tables is None:
+            alpha_0 = rest_shape()
+            if vesicle.shape == "rigid":
+                b = tank_treading_factor(alpha_0, vesicle.eta_in)
+            else:
+                b = jeffery_factor(alpha_0)
         else:
-            b = jeffery_factor(alpha_0)
-        return Model(vesicle.shape, np.array((b,) + flow), alpha_0)
+            alpha_0 = tables.alpha_rest
+            if vesicle.shape == "rigid":
+                _, f2_value, f3_value = geometry.table_values(alpha_0, tables.vector, math)
+                d = viscous_denominator(f2_value, f3_value, vesicle.eta_in, vesicle.eta_mb)
+                b = ks_factor(alpha_0, d)
+            else:
+                b = jeffery_factor(alpha_0)
+        return Model(vesicle.shape, np.array((b,) + flow), alpha_0, source, alpha_max)
+
+    @property
+    def field(self) -> str:
+        """Name of the vector field: "deformable-ellipsoid" or the kind itself."""
+        if self.kind == "deformable" and self.shape_functions == "ellipsoid":
+            return "deformable-ellipsoid"
+        return self.kind
 
     @property
     def state_size(self) -> int:
@@ -334,9 +470,9 @@ class Model:
         return np.array([theta], dtype=np.float64)
 
 
-def in_domain(alpha) -> bool:
+def in_domain(alpha, alpha_max=ALPHA_MAX) -> bool:
     """True where 0 < alpha < alpha_max, the domain of the deformable model."""
-    return 0.0 < alpha < ALPHA_MAX
+    return 0.0 < alpha < alpha_max
 
 
 class NumpyRhs:
@@ -356,11 +492,15 @@ class NumpyRhs:
         self.first_exit: tuple[float, float] | None = None
         if model.kind == "deformable":
             self.fun, self.jac = self._deformable, self._deformable_jacobian
+            self._rates, self._jacobian = {
+                "deformable": (deformable_rates, deformable_jacobian),
+                "deformable-ellipsoid": (ellipsoid_rates, ellipsoid_jacobian),
+            }[model.field]
         else:
             self.fun, self.jac = self._fixed_shape, self._fixed_shape_jacobian
 
     def _out_of_domain(self, t, alpha) -> bool:
-        if in_domain(alpha):
+        if in_domain(alpha, self.model.alpha_max):
             return False
         if self.first_exit is None:
             self.first_exit = (float(t), alpha)
@@ -370,13 +510,13 @@ class NumpyRhs:
         alpha, theta = float(y[0]), float(y[1])
         if self._out_of_domain(t, alpha):
             return np.full(2, np.nan)
-        return np.array(deformable_rates(t, alpha, theta, self.parameters, math))
+        return np.array(self._rates(t, alpha, theta, self.parameters, math))
 
     def _deformable_jacobian(self, t, y):
         alpha, theta = float(y[0]), float(y[1])
         if self._out_of_domain(t, alpha):
             return np.full((2, 2), np.nan)
-        return np.array(deformable_jacobian(t, alpha, theta, self.parameters, math))
+        return np.array(self._jacobian(t, alpha, theta, self.parameters, math))
 
     def _fixed_shape(self, t, y):
         return np.array([fixed_shape_rate(t, float(y[0]), self.parameters, math)])

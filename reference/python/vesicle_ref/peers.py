@@ -35,7 +35,7 @@ import time
 import numpy as np
 
 from . import solve as _ref
-from .models import ALPHA_MAX, NumpyRhs
+from .models import NumpyRhs
 from .solve import _check_samples, _exit_note, _sample_times, _tolerance, parse_scene
 
 #: Every peer `run_peer` knows, as "<library>-<solver>".
@@ -207,14 +207,17 @@ def _diffrax_arrays(model, y0, rtol, atol, ts):
     )
 
 
-def _diffrax_compiled(kind, solver, samples, batch, args):
-    """The AOT-compiled solve for one key (batch None: one trajectory; else vmapped)."""
-    key = (kind, solver, samples, batch)
+def _diffrax_compiled(field, solver, samples, batch, args):
+    """The AOT-compiled solve for one key (batch None: one trajectory; else vmapped).
+
+    ``field`` is `models.Model.field` (the vector field).
+    """
+    key = (field, solver, samples, batch)
     if key not in _DIFFRAX_AOT:
         import jax
 
         start = time.perf_counter()
-        jitted, evaluations = _ref._compiled_diffrax(kind, solver, samples, PEER_MAX_STEPS)
+        jitted, evaluations = _ref._compiled_diffrax(field, solver, samples, PEER_MAX_STEPS)
         if batch is not None:
             jitted = jax.jit(jax.vmap(jitted, in_axes=(0, None, None, None, None)))
         compiled = jitted.lower(*args).compile()
@@ -231,7 +234,7 @@ class _Diffrax(_Prepared):
         self.args = _diffrax_arrays(model, y0 if batch_y0 is None else batch_y0, rtol, atol, ts)
         batch = None if batch_y0 is None else batch_y0.shape[0]
         self.compiled, self.compile_seconds, self.evaluations = _diffrax_compiled(
-            model.kind, solver, ts.size, batch, self.args
+            model.field, solver, ts.size, batch, self.args
         )
 
     def solve_once(self):
@@ -272,7 +275,7 @@ class _Diffrax(_Prepared):
                 if self.model.kind != "deformable":
                     continue
                 alpha = out_ys[i, :-1, 0]
-                if np.all((alpha > 0.0) & (alpha < ALPHA_MAX)):
+                if np.all((alpha > 0.0) & (alpha < self.model.alpha_max)):
                     continue
             # A failed start: build its message (the RESULTS item holds one code per start).
             result_i = jax.tree_util.tree_map(lambda x, i=i: x[i], result)
@@ -294,8 +297,23 @@ class _Diffrax(_Prepared):
         return {"nfev": nfev, "njev": None, "steps": int(accepted), "rejected": int(rejected)}
 
 
+#: Vector fields (`models.Model.field`) that `peer_models` compiles: the paper-fit
+#: deformable model, and the rigid and Jeffery models (a precomputed B, either source).
+_COMPILED_FIELDS = ("deformable", "rigid", "jeffery")
+
+
+def _require_compiled_kernels(model) -> None:
+    """Raise RuntimeError (a failed row) for a model `peer_models` has no kernel for."""
+    if model.field not in _COMPILED_FIELDS:
+        raise RuntimeError(
+            f"vesicle.shape_functions = {model.shape_functions} (deformable) is not compiled "
+            "for the numba peers: peer_models has the paper-fit deformable kernels only"
+        )
+
+
 class _Sundials(_Prepared):
     def __init__(self, model, y0, method, rtol, atol, ts):
+        _require_compiled_kernels(model)
         sksundae, peer_models = _import_optional("sundials")
         self.model, self.y0, self.label = model, y0, f"sundials CVODE {method}"
         self.ts_out, self.skip = _with_start(ts)
@@ -353,6 +371,7 @@ class _Sundials(_Prepared):
 
 class _Numbalsoda(_Prepared):
     def __init__(self, model, y0, method, rtol, atol, ts):
+        _require_compiled_kernels(model)
         numbalsoda, peer_models = _import_optional("numbalsoda")
         self.model, self.y0, self.label = model, y0, f"numbalsoda {method}"
         self.ts_out, self.skip = _with_start(ts)

@@ -18,7 +18,7 @@ import platform
 import numpy as np
 
 from . import models
-from .models import ALPHA_MAX, Model, NumpyRhs, Shear, Vesicle
+from .models import Model, NumpyRhs, Shear, Vesicle
 
 #: Solvers of each library, by the name `solve` takes.
 SCIPY_SOLVERS = ("DOP853", "Radau", "LSODA")
@@ -92,14 +92,16 @@ def parse_scene(scene_json: str) -> tuple[Model, np.ndarray]:
     Scene fields (all others are rejected)::
 
         {"name": str?, "description": str?,
-         "vesicle": {"reduced_volume", "eta_in", "eta_mb"?, "shape"},
+         "vesicle": {"reduced_volume", "eta_in", "eta_mb"?, "shape", "shape_functions"?},
          "flow": {"mean", "amplitude", "frequency"},
          "initial": {"alpha"?, "theta"},
          "time": {"end"?, "samples"?}?,
          "integrator": {...}?}
 
-    ``vesicle.eta_mb`` defaults to 0; ``initial.alpha`` is required for the deformable
-    model and ignored otherwise (the shape is frozen at alpha_0). ``time`` is only checked:
+    ``vesicle.eta_mb`` defaults to 0; ``vesicle.shape_functions`` ("paper-fit" or
+    "ellipsoid") defaults as in `models.Vesicle`. ``initial.alpha`` is required for the
+    deformable model (0 < alpha < alpha_max of the shape functions) and ignored otherwise
+    (the shape is frozen at alpha_0). ``time`` is only checked:
     the sample times are handed to `solve` explicitly. ``integrator`` configures the Rust
     kernel and is ignored here (its contents are not checked).
     """
@@ -112,14 +114,21 @@ def parse_scene(scene_json: str) -> tuple[Model, np.ndarray]:
         if key in scene and not isinstance(scene[key], str):
             raise ValueError(f"scene field {key} must be a string")
 
-    v = _block(scene["vesicle"], "vesicle", {"reduced_volume", "eta_in", "shape"}, {"eta_mb"})
-    if not isinstance(v["shape"], str):
-        raise ValueError(f"scene field vesicle.shape must be a string, got {v['shape']!r}")
+    v = _block(
+        scene["vesicle"],
+        "vesicle",
+        {"reduced_volume", "eta_in", "shape"},
+        {"eta_mb", "shape_functions"},
+    )
+    for key in ("shape", "shape_functions"):
+        if key in v and not isinstance(v[key], str):
+            raise ValueError(f"scene field vesicle.{key} must be a string, got {v[key]!r}")
     vesicle = Vesicle(
         reduced_volume=_number(v, "reduced_volume", "vesicle"),
         eta_in=_number(v, "eta_in", "vesicle"),
         eta_mb=_number(v, "eta_mb", "vesicle") if "eta_mb" in v else 0.0,
         shape=v["shape"],
+        shape_functions=v.get("shape_functions"),
     )
 
     f = _block(scene["flow"], "flow", {"mean", "amplitude", "frequency"})
@@ -132,8 +141,6 @@ def parse_scene(scene_json: str) -> tuple[Model, np.ndarray]:
         if "alpha" not in i:
             raise ValueError("missing scene field initial.alpha (needed by the deformable model)")
         alpha = _number(i, "alpha", "initial")
-        if not models.in_domain(alpha):
-            raise ValueError(f"scene field initial.alpha = {alpha!r} is outside (0, {ALPHA_MAX})")
     elif "alpha" in i:
         _number(i, "alpha", "initial")
 
@@ -146,6 +153,10 @@ def parse_scene(scene_json: str) -> tuple[Model, np.ndarray]:
         raise ValueError("scene field integrator must be an object")
 
     model = Model.build(vesicle, shear)
+    if alpha is not None and not models.in_domain(alpha, model.alpha_max):
+        raise ValueError(
+            f"scene field initial.alpha = {alpha!r} is outside (0, {model.alpha_max})"
+        )
     return model, model.initial_state(alpha, theta)
 
 
@@ -181,13 +192,13 @@ def _check_samples(
     """
     bad = ~np.all(np.isfinite(ys), axis=0)
     if model.kind == "deformable":
-        bad |= ~((ys[0] > 0.0) & (ys[0] < ALPHA_MAX))
+        bad |= ~((ys[0] > 0.0) & (ys[0] < model.alpha_max))
     if np.any(bad):
         k = int(np.argmax(bad))
         raise RuntimeError(
             f"{label} failed at t = {float(ts[k])!r} (first bad sample): the solution left "
             f"the model's domain (state {ys[:, k].tolist()}, need finite values"
-            + (f" and 0 < alpha < {ALPHA_MAX})" if model.kind == "deformable" else ")")
+            + (f" and 0 < alpha < {model.alpha_max})" if model.kind == "deformable" else ")")
             + note
         )
 
@@ -230,14 +241,19 @@ def _sphere_event(t, y):
     return y[0]
 
 
-def _wall_event(t, y):
-    """alpha -> alpha_max: the shape reaches the wall of the V* = 0.9 fit."""
-    return ALPHA_MAX - y[0]
+_sphere_event.terminal = True
+_sphere_event.direction = -1.0
 
 
-for _event in (_sphere_event, _wall_event):
-    _event.terminal = True
-    _event.direction = -1.0
+def _wall_event(alpha_max: float):
+    """Event alpha -> alpha_max: the shape reaches the wall (the fold of the family)."""
+
+    def wall(t, y):
+        return alpha_max - y[0]
+
+    wall.terminal = True
+    wall.direction = -1.0
+    return wall
 
 
 def _solve_scipy(model, y0, solver, rtol, atol, ts):
@@ -249,7 +265,7 @@ def _solve_scipy(model, y0, solver, rtol, atol, ts):
     monitor = _StepMonitor()
     events = [monitor]
     if model.kind == "deformable":
-        events += [_sphere_event, _wall_event]
+        events += [_sphere_event, _wall_event(model.alpha_max)]
     options = {}
     if solver in ("Radau", "LSODA"):
         options["jac"] = rhs.jac
@@ -273,7 +289,7 @@ def _solve_scipy(model, y0, solver, rtol, atol, ts):
     if sol.status == 1:
         for k, why in (
             (1, "alpha reached 0 (the vesicle became a sphere, where the model is singular)"),
-            (2, f"alpha reached alpha_max = {ALPHA_MAX}"),
+            (2, f"alpha reached alpha_max = {model.alpha_max}"),
         ):
             if len(sol.t_events[k]):
                 raise RuntimeError(
@@ -295,7 +311,7 @@ def _solve_scipy(model, y0, solver, rtol, atol, ts):
 # diffrax
 # --------------------------------------------------------------------------------------
 
-#: Compiled diffrax solves by (model kind, solver, number of samples, max_steps).
+#: Compiled diffrax solves by (vector field, solver, number of samples, max_steps).
 _DIFFRAX_COMPILED: dict = {}
 
 
@@ -324,13 +340,14 @@ def _diffrax_evaluations_per_step(solver) -> tuple[int, int] | None:
     return stages - fsal, fsal
 
 
-def _compiled_diffrax(kind: str, solver_name: str, samples: int, max_steps: int):
-    """The jitted solve of one (model kind, solver, sample count), compiled once.
+def _compiled_diffrax(field: str, solver_name: str, samples: int, max_steps: int):
+    """The jitted solve of one (vector field, solver, sample count), compiled once.
 
-    Model parameters, initial state, sample times and tolerances are arguments, so the
-    compiled loop is reused by every scene of the same kind and sample count.
+    ``field`` is `models.Model.field`. Model parameters, initial state, sample times and
+    tolerances are arguments, so the compiled loop is reused by every scene of the same
+    field and sample count.
     """
-    key = (kind, solver_name, samples, max_steps)
+    key = (field, solver_name, samples, max_steps)
     if key not in _DIFFRAX_COMPILED:
         import diffrax
         import jax
@@ -338,7 +355,7 @@ def _compiled_diffrax(kind: str, solver_name: str, samples: int, max_steps: int)
 
         from . import jax_models
 
-        term = diffrax.ODETerm(jax_models.VECTOR_FIELDS[kind])
+        term = diffrax.ODETerm(jax_models.VECTOR_FIELDS[field])
         solver = _diffrax_solver(solver_name)
 
         def run(y0, ts, args, rtol, atol):
@@ -387,7 +404,7 @@ def _solve_diffrax(model, y0, solver, rtol, atol, ts):
     import jax.numpy as jnp
 
     label = f"diffrax {solver}"
-    run, evaluations = _compiled_diffrax(model.kind, solver, ts.size, DIFFRAX_MAX_STEPS)
+    run, evaluations = _compiled_diffrax(model.field, solver, ts.size, DIFFRAX_MAX_STEPS)
     out_ts, out_ys, result, attempts, accepted, rejected = run(
         jnp.asarray(y0),
         jnp.asarray(ts),
