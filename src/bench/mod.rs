@@ -7,6 +7,8 @@
 //! final-time error is recorded too. Time: the minimum and the median of repeated runs after
 //! one warm-up (these machines are noisy: rank by the minimum). Nothing here asserts a time.
 
+pub mod noise;
+
 use crate::figure::{Figure, Panel, Series};
 use crate::integrate::diffsol::{Diffsol, Scheme};
 use crate::integrate::rk4::Rk4;

@@ -180,6 +180,19 @@ enum BenchAction {
         #[arg(long, default_value = "bench/results")]
         out: PathBuf,
     },
+    /// Width at chi = 1000, f = 0.1 (Jeffery) to 3 digits: Fokker-Planck against the ensemble,
+    /// side by side, and the ensemble's throughput on 1 and 2 threads (writes noise.md/.json).
+    Noise {
+        /// Ensemble size of the measured run (the 3-digit cost is extrapolated from it).
+        #[arg(long, default_value_t = 4000)]
+        trajectories: usize,
+        /// Shear periods per path.
+        #[arg(long, default_value_t = 100)]
+        periods: usize,
+        /// Output directory.
+        #[arg(long, default_value = "bench/results")]
+        out: PathBuf,
+    },
 }
 
 #[derive(Subcommand)]
@@ -282,6 +295,33 @@ fn work_precision(_quick: bool, _out: PathBuf) -> Result<(), Failure> {
     Err(Failure::invalid("`bench work-precision` runs the peers through the Python bridge: `bash ci/setup-bench.sh`, then `cargo run --release --features reference -- bench work-precision`"))
 }
 
+/// `vesicle bench noise`: runs [`vesicle_ks::bench::noise::run`], prints the Markdown and
+/// writes `noise.md` and `noise.json` into `out`.
+fn bench_noise(trajectories: usize, periods: usize, out: &std::path::Path) -> Result<(), Failure> {
+    if !(2..=10_000_000).contains(&trajectories) || !(1..=100_000).contains(&periods) {
+        return Err(Failure::invalid(format!(
+            "invalid --trajectories {trajectories} / --periods {periods}: allowed 2 <= trajectories <= 1e7, 1 <= periods <= 1e5"
+        )));
+    }
+    let r = vesicle_ks::bench::noise::run(vesicle_ks::bench::noise::NoiseBenchOptions {
+        trajectories,
+        periods,
+    })
+    .map_err(|message| Failure { code: 1, message })?;
+    let md = r.markdown();
+    print!("{md}");
+    std::fs::create_dir_all(out)
+        .map_err(|e| Failure::io(format!("cannot create {}: {e}", out.display())))?;
+    std::fs::write(out.join("noise.md"), &md)
+        .and_then(|_| {
+            std::fs::write(
+                out.join("noise.json"),
+                serde_json::to_string_pretty(&r).unwrap_or_default(),
+            )
+        })
+        .map_err(|e| Failure::io(format!("cannot write into {}: {e}", out.display())))
+}
+
 #[cfg(not(feature = "reference"))]
 fn regenerate(_scenes: Vec<PathBuf>, _golden: Option<PathBuf>) -> Result<(), Failure> {
     Err(Failure::invalid("`golden regenerate` needs the Python bridge: build with `cargo run --release --features reference -- golden regenerate` after `bash ci/setup-python.sh`"))
@@ -372,6 +412,14 @@ fn dispatch(command: Command) -> Result<(), Failure> {
         Command::Bench {
             action: BenchAction::WorkPrecision { quick, out },
         } => work_precision(quick, out),
+        Command::Bench {
+            action:
+                BenchAction::Noise {
+                    trajectories,
+                    periods,
+                    out,
+                },
+        } => bench_noise(trajectories, periods, &out),
         Command::Distribution(args) => distribution::run(args),
         Command::Attractors {
             scene,

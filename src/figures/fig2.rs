@@ -114,7 +114,10 @@ pub(super) fn fig2a(tick: &(dyn Fn() + Sync)) -> FigureOutput {
     let mut claims = Vec::new();
     // Lambda of (TT end, TB start) at each S, per V*, for the two families
     let mut at_s10: Vec<(f64, [f64; 2])> = Vec::new();
-    let mut low_s: Vec<(f64, f64, f64, f64)> = Vec::new();
+    // (V*, Lambda_TT-end, Lambda_TB-start at the smallest S, Lambda at B(alpha_0) = 1, the
+    // classifier's unresolved band in Lambda there)
+    let mut low_s: Vec<(f64, f64, f64, f64, f64)> = Vec::new();
+    let mut onset: Vec<(f64, Option<(f64, f64)>)> = Vec::new();
     for (k, &v) in vstars.iter().enumerate() {
         let shape = match EllipsoidFamily::cached(v) {
             Ok(s) => s,
@@ -158,7 +161,24 @@ pub(super) fn fig2a(tick: &(dyn Fn() + Sync)) -> FigureOutput {
                 at_s10.push((v, [tt[9], tb[9]]));
                 // the S -> 0 limit: B(alpha_0; eta_c) = 1
                 let eta_c = critical_viscosity(&shape, 0.0).unwrap_or(f64::NAN);
-                low_s.push((v, tt[0], tb[0], lambda(v, interior(eta_c))));
+                // The steady classifier cannot resolve the phase where B is within dB of 1: TT
+                // needs theta to settle to 1e-7 rad in its transient 200/gamma (rate
+                // gamma sqrt(B^2 - 1) ~ gamma sqrt(2(B - 1)), so B - 1 > (ln 1e7/200)^2/2 =
+                // 0.0032) and TB a pi-turn within its window 100/gamma (period
+                // 2 pi/(gamma sqrt(1 - B^2)), so 1 - B > (2 pi/100)^2/2 = 0.0020). Between, it
+                // reads SW. In Lambda the band is 0.0052/|dB/deta| dLambda/deta, plus the
+                // bisection brackets (0.01 in eta each side).
+                let a0 = shape.alpha_rest();
+                let h = 1e-4;
+                let db = (tumbling_factor(&shape, interior(eta_c + h), a0).value
+                    - tumbling_factor(&shape, interior(eta_c - h), a0).value)
+                    / (2.0 * h);
+                let dl = lambda(v, interior(1.0)) - lambda(v, interior(0.0));
+                let band = (0.0052 / db.abs() + 0.02) * dl;
+                low_s.push((v, tt[0], tb[0], lambda(v, interior(eta_c)), band));
+                // the first S of the grid with an SW window wider than twice that band
+                let first = (0..S_GRID.len()).find(|&i| tb[i] - tt[i] > 2.0 * band);
+                onset.push((v, first.map(|i| (if i > 0 { S_GRID[i - 1] } else { 0.0 }, S_GRID[i]))));
             }
             // one legend entry per V* (the caption says which line is which)
             let l = if family == "η_in" { format!("V* = {v}") } else { String::new() };
@@ -200,27 +220,42 @@ pub(super) fn fig2a(tick: &(dyn Fn() + Sync)) -> FigureOutput {
         "no SW at S <~ 1",
         low_s
             .iter()
-            .map(|(v, tt, tb, c)| {
-                format!("V* = {v}: Lambda_TT-end {} Lambda_TB-start {} at S = 0.1, B(alpha_0) = 1 at {}", fx(*tt, 3), fx(*tb, 3), fx(*c, 3))
+            .map(|(v, tt, tb, c, band)| {
+                format!("V* = {v}: Lambda_TT-end {} Lambda_TB-start {} at S = 0.1 (unresolved band {}), B(alpha_0) = 1 at {}", fx(*tt, 3), fx(*tb, 3), fx(*band, 3), fx(*c, 3))
             })
             .collect::<Vec<_>>()
             .join("; "),
         "eta_mb = 0",
         low_s
             .iter()
-            .all(|(_, tt, tb, c)| (tb - tt) < 0.02 && (tt - c).abs() < 0.03),
-        "agree = TB start within 0.02 of TT end at S = 0.1 and both within 0.03 of the rigid-shape limit B(alpha_0) = 1",
+            .all(|(_, tt, tb, c, band)| tb - tt < *band && *tt <= *c && *c <= *tb),
+        "agree = the apparent SW window at S = 0.1 is narrower than the classifier's unresolved band around B = 1 (derived in the code from its transient and window: TT needs B - 1 > 0.0032, TB needs 1 - B > 0.0020, plus the bisection brackets) and contains the rigid-shape limit B(alpha_0) = 1",
+    ));
+    claims.push(Claim::new(
+        "Sec. III: at higher shear (gamma* >~ 1, S >~ 1) the SW phase appears between TT and TB",
+        "S >~ 1",
+        onset
+            .iter()
+            .map(|(v, o)| match o {
+                Some((a, b)) => format!("V* = {v}: onset between S = {a} and {b}"),
+                None => format!("V* = {v}: no SW window up to S = 20"),
+            })
+            .collect::<Vec<_>>()
+            .join("; "),
+        "eta_mb = 0, eta_in varied",
+        onset.iter().all(|(_, o)| o.is_some_and(|(a, b)| b > 1.0 && a < 5.0)),
+        "first S of the grid whose SW window exceeds twice the classifier's unresolved band; agree = the onset lies at S of order one (between 1 and 5). Lebedev's perturbation theory: S > sqrt 3",
     ));
     claims.push(Claim::new(
         "Sec. III (Lebedev's perturbation theory, for comparison): TT-TB transition at Lambda = 2/sqrt 3 = 1.155 for S -> 0",
         "1.155",
         low_s
             .iter()
-            .map(|(v, _, _, c)| format!("V* = {v}: {}", fx(*c, 3)))
+            .map(|(v, _, _, c, _)| format!("V* = {v}: {}", fx(*c, 3)))
             .collect::<Vec<_>>()
             .join("; "),
         "eta_mb = 0, S -> 0 (B(alpha_0) = 1)",
-        low_s.iter().all(|(_, _, _, c)| (c - 2.0 / 3f64.sqrt()).abs() < 0.05),
+        low_s.iter().all(|(_, _, _, c, _)| (c - 2.0 / 3f64.sqrt()).abs() < 0.05),
         "the KS limit is V*-dependent: for Delta_S -> 0 it tends to sqrt(3/10 pi)(23/24)/(0.8 C_KS) = 1.107 (B ~ 2 alpha_0 + 1/(2 alpha_0 (1 + 0.4 (eta - 1))), alpha_0 -> C_KS sqrt(Delta_S), C_KS of Fig. 2b), 4% below Lebedev's 2/sqrt 3, and at these V* the finite-Delta_S terms raise it to 1.6-2.1; agree = within 0.05",
     ));
     let fig = Figure::new(
