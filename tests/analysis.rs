@@ -232,3 +232,51 @@ fn steady_boundaries_low_shear_limit() {
     assert!((b.eta_tt_end - 5.27).abs() < 0.1, "{b:?}");
     assert!(b.eta_tb_start >= b.eta_tt_end - 2e-3);
 }
+
+/// The locking window rho = -1 of Sec. VI (eta = 8, gamma_m = 10, gamma_0 = 5) located by
+/// `locking_window` (Newton on the period map, folds by continuation) is checked against the
+/// independent rotation number of long runs (M = 2000 periods after 1500). Inside, 5% of the
+/// width from each edge, the state locks: the only error is the residual approach to the
+/// cycle, delta/(pi M) with delta < 0.1 rad after the transient, so |rho + 1| < 1e-4.
+/// Outside, 20% of the width beyond each edge, theta slips: near a saddle-node the slip rate
+/// grows like sqrt(distance), measured ~6e-3 there (a sweep of rho, examples/rotation_sweep),
+/// and a run of M periods resolves rho to 1/M = 5e-4, so |rho + 1| > 1.5e-3. The folds are
+/// bracketed to 1e-6 in f, far inside both margins (width ~ 1e-2 in f).
+#[test]
+fn locking_window_edges_bound_the_locked_plateau() {
+    use vesicle_ks::analysis::mean_shear::locking_window;
+    let fam = |f: f64| {
+        Deformable::new(
+            PaperFitV09,
+            Viscosities {
+                eta_in: 8.0,
+                eta_mb: 0.0,
+            },
+            ShearProtocol {
+                mean: 10.0,
+                amplitude: 5.0,
+                frequency: f,
+            },
+        )
+    };
+    let method = default_method();
+    let bounds = (0.05, alpha_bounds().1);
+    let w = locking_window(&fam, &method, 0.766, [0.3, 0.0], (-1, 1), 600, bounds, 1e-6).unwrap();
+    let (lo, hi) = (w.low.frequency.unwrap(), w.high.frequency.unwrap());
+    assert!(lo < 0.766 && 0.766 < hi, "{lo} {hi}");
+    assert!(w.multipliers.iter().all(|m| *m < 1.0), "{:?}", w.multipliers);
+    let rho = |f: f64| {
+        let m = fam(f);
+        let map = StroboscopicMap::new(&m, &method, 1.0 / f);
+        rotation_number(&map, [0.3, 0.0], 1500, 2000).unwrap()
+    };
+    let width = hi - lo;
+    for f in [lo + 0.05 * width, hi - 0.05 * width] {
+        let r = rho(f);
+        assert!((r + 1.0).abs() < 1e-4, "inside at f = {f}: rho = {r}");
+    }
+    for f in [lo - 0.2 * width, hi + 0.2 * width] {
+        let r = rho(f);
+        assert!((r + 1.0).abs() > 1.5e-3, "outside at f = {f}: rho = {r}");
+    }
+}

@@ -9,6 +9,7 @@
 
 pub mod peers;
 pub mod regenerate;
+pub mod sde;
 
 use crate::scene::SceneFile;
 use pyo3::prelude::*;
