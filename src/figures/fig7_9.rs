@@ -210,7 +210,11 @@ pub(super) fn fig9(tick: &(dyn Fn() + Sync)) -> FigureOutput {
         for (k, a) in t.attractors.iter().take(3).enumerate() {
             if let Ok(d) = map.dense([a.alpha, a.theta_over_pi * PI], a.period.max(1), 1000) {
                 let tf: Vec<f64> = d.t.iter().map(|x| x * f).collect();
-                let l = format!("cycle {} ({:?}, p = {})", k + 1, a.class, a.period);
+                let class = serde_json::to_value(a.class)
+                    .ok()
+                    .and_then(|v| v.as_str().map(String::from))
+                    .unwrap_or_default();
+                let l = format!("cycle {} ({class}, period {})", k + 1, a.period);
                 let (sa, st) = if k == 0 {
                     (
                         Series::line(l.clone(), tf.clone(), d.y.iter().map(|y| y[0]).collect()),
