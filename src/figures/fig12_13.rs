@@ -121,20 +121,28 @@ fn half_period_image(f: f64, lo: f64, hi: f64) -> Fallible<(f64, f64)> {
     Ok(range)
 }
 
-/// Time evolution over half a period in the periodic state: t = (n + j/8)/f, j = 0..4.
-fn evolution_panel(kind: Kind, peclet: f64, f: f64, title: &str) -> Fallible<Panel> {
+/// The periodic state over half a period: its distributions at t = (n + j/8)/f, j = 0..4.
+fn evolution(kind: Kind, peclet: f64, f: f64) -> Fallible<Vec<Distribution>> {
     let (fp, mut state) = periodic(kind, peclet, f)?;
     let stops: Vec<f64> = (1..=4).map(|j| j as f64 / 8.0 / f).collect();
     let mut states = vec![state.clone()];
     fp.advance(&mut state, &stops, |_, s| states.push(s.clone()))
         .map_err(|e| e.to_string())?;
+    Ok(states
+        .iter()
+        .map(|s| distribution::from_fourier(s, 200))
+        .collect())
+}
+
+/// The panel of [`evolution`]'s distributions.
+fn evolution_panel(dists: &[Distribution], peclet: f64, f: f64, title: &str) -> Panel {
     let mut panel =
         Panel::new(format!("{title} χ = {peclet}, f = {f}"), "θ/π", "P(θ/π)").x_range(-0.5, 0.5);
-    for (j, s) in states.iter().enumerate() {
-        let (x, y) = curve(&distribution::from_fourier(s, 200));
-        panel = panel.with(Series::line(format!("t f = n + {j}/8"), x, y));
+    for (j, d) in dists.iter().enumerate() {
+        let (x, y) = curve(d);
+        panel = panel.with(Series::line(format!("t f = n + {j}/8"), x, y).color(j));
     }
-    Ok(panel)
+    panel
 }
 
 /// Ensemble of `trajectories` stochastic Heun paths (seed 2010, uniform start) at
@@ -230,7 +238,8 @@ pub(super) fn fig12(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOut
     let n_ens = if quick { 4000 } else { 20000 };
     let mut claims = Vec::new();
     let a = deterministic_panel(Kind::Rigid, 0.1)?;
-    let b = evolution_panel(Kind::Rigid, 100.0, 0.1, "(b)")?;
+    let evo = evolution(Kind::Rigid, 100.0, 0.1)?;
+    let mut b = evolution_panel(&evo, 100.0, 0.1, "(b)");
     tick();
 
     // (c): distributions at t = n/f for several chi; FP lines, one ensemble
@@ -274,11 +283,30 @@ pub(super) fn fig12(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOut
         "image of 201 angles under the deterministic half-period map (RK4, dt = 1e-3); agree = within 0.05 (the paper's reading precision) of the printed interval",
     ));
 
-    // ensemble checks of (c) and (d)
+    // ensemble checks of (b), (c) and (d); at chi = 100 over the half period of (b)
     let mut ex = Vec::new();
     let mut ey = Vec::new();
     for (i, &chi) in [10.0, 100.0, 1000.0].iter().enumerate() {
-        let d = &ensemble_at(Kind::Rigid, chi, 0.1, n_ens, 8, 2e-3, &[0.0], tick)?[0];
+        let phases: &[f64] = if chi == 100.0 {
+            &[0.0, 0.125, 0.25, 0.375, 0.5]
+        } else {
+            &[0.0]
+        };
+        let ds = ensemble_at(Kind::Rigid, chi, 0.1, n_ens, 8, 2e-3, phases, tick)?;
+        for j in 1..ds.len() {
+            claims.push(check_claim(
+                &format!("rigid KS, chi = {chi}, f = 0.1, t = (n + {j}/8)/f (Fig. 12b)"),
+                &evo[j],
+                &ds[j],
+                n_ens,
+                2e-3,
+            ));
+            if j == 2 {
+                let (x, y) = curve(&ds[j]);
+                b = b.with(Series::points("ensemble t f = n + 2/8", x, y).color(j));
+            }
+        }
+        let d = &ds[0];
         claims.push(check_claim(
             &format!("rigid KS, chi = {chi}, f = 0.1, t = n/f"),
             &dists[i + 1][0],
@@ -321,7 +349,7 @@ pub(super) fn fig12(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOut
 
     let fig = Figure::new(
         "fig12",
-        "Fixed prolate shape (V* = 0.9, eta_in = 1, B = 1.70), oscillatory shear gamma_0 = 1, gamma_m = 0. (a) theta(t) without noise, f = 0.1; (b) distribution over half a period in the periodic state, chi = 100, f = 0.1; (c) distribution at t = n/f for several chi, f = 0.1 (lines: Fokker-Planck; points: ensemble of stochastic Heun paths); (d) width vs chi at t = n/f (lines: Fokker-Planck; points: ensemble).",
+        "Fixed prolate shape (V* = 0.9, eta_in = 1, B = 1.70), oscillatory shear gamma_0 = 1, gamma_m = 0. (a) theta(t) without noise, f = 0.1; (b) distribution over half a period in the periodic state, chi = 100, f = 0.1 (points: ensemble at t f = n + 2/8); (c) distribution at t = n/f for several chi, f = 0.1 (lines: Fokker-Planck; points: ensemble of stochastic Heun paths); (d) width vs chi at t = n/f (lines: Fokker-Planck; points: ensemble).",
         2,
     )
     .with(a)
@@ -335,7 +363,7 @@ pub(super) fn fig12(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOut
 pub(super) fn fig13(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOutput> {
     let n_ens = if quick { 4000 } else { 20000 };
     let mut claims = Vec::new();
-    let a = evolution_panel(Kind::Jeffery, 1000.0, 0.1, "(a)")?;
+    let a = evolution_panel(&evolution(Kind::Jeffery, 1000.0, 0.1)?, 1000.0, 0.1, "(a)");
     tick();
 
     // (b): t = n/f at chi = 1000 for several f, and the peak positions at both phases
@@ -403,6 +431,30 @@ pub(super) fn fig13(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOut
             && scan[0] > 0.9 * 0.5 / 3f64.sqrt(),
         "Fokker-Planck widths; agree = growing as f decreases, above 90% of the uniform width at f = 0.001. Ours levels off near the steady-flow width at the same chi (the quasi-static limit: for f -> 0 the state at t = n/f is the one the slowly varying shear has built), so the uniform limit is not reached at this chi",
     ));
+
+    // ensemble check at chi = 1000 (the regime of (a) and (b)): a periodic state would need
+    // ~100 periods of paths to relax from the uniform start (diffusive time 1/(4D) = 25
+    // periods), so the check compares the same transient instead: uniform at t = 0, both
+    // methods to t = 20/f and 20.5/f
+    {
+        let (fp, _) = periodic(Kind::Jeffery, 1000.0, 0.1)?;
+        let stops = [200.0, 205.0];
+        let mut st = FpState::uniform(0.0, fp.modes);
+        let mut fds = Vec::new();
+        fp.advance(&mut st, &stops, |_, s| fds.push(distribution::from_fourier(s, 200)))
+            .map_err(|e| e.to_string())?;
+        let n = n_ens / 2;
+        let ds = ensemble_at(Kind::Jeffery, 1000.0, 0.1, n, 20, 5e-3, &[0.0, 0.5], tick)?;
+        for (k, (d, fd)) in ds.iter().zip(&fds).enumerate() {
+            claims.push(check_claim(
+                &format!("Jeffery, chi = 1000, f = 0.1, transient from uniform to t = {}/f (Figs. 13a-b)", stops[k] / 10.0),
+                fd,
+                d,
+                n,
+                5e-3,
+            ));
+        }
+    }
 
     // ensemble checks at both phases, and panel (d) (not in the paper)
     let mut ex = Vec::new();
