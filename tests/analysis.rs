@@ -280,3 +280,26 @@ fn locking_window_edges_bound_the_locked_plateau() {
         assert!((r + 1.0).abs() > 1.5e-3, "outside at f = {f}: rho = {r}");
     }
 }
+
+/// A saddle-node of the stable node is reported only where the node is still stable at the
+/// end of its branch: at (gamma_0, eta) = (10, 6) the node followed down in f loses
+/// stability on the way (leading |lambda| ~ 1.48 where the branch ends), so no frequency is
+/// given; at (10, 8) the branch ends at a clean saddle-node, where the normal-form estimate
+/// from the last multipliers agrees with the bracket (|difference| below twice the 1e-6
+/// bracket half-width; measured 9e-7).
+#[test]
+fn a_fold_is_reported_only_for_a_stable_node() {
+    let method = default_method();
+    let opts = FoldOptions {
+        precision: 1e-6,
+        ..FoldOptions::default()
+    };
+    let lost = second_cycle_fold(6.0, 10.0, &method, &opts);
+    assert!(lost.frequency.is_none(), "{lost:?}");
+    assert!(lost.last_multiplier > 1.0 && lost.status.contains("unstable"), "{lost:?}");
+    let clean = second_cycle_fold(8.0, 10.0, &method, &opts);
+    let f = clean.frequency.expect("a fold at (10, 8)");
+    assert!(clean.last_multiplier < 1.0, "{clean:?}");
+    let extrapolated = clean.frequency_extrapolated.expect("normal-form estimate");
+    assert!((f - extrapolated).abs() < 2e-6, "{f} vs {extrapolated}");
+}

@@ -9,7 +9,9 @@
 //! node and the saddle approach each other like `sqrt(f - f_c)` and both are accepted (they
 //! exist on the same side of the fold), so the bracket `[f_ok, f_ok + h]` of the last
 //! success and the first failure contains the fold; the reported frequency is its midpoint,
-//! with half its width as the stated precision.
+//! with half its width as the stated precision. A branch whose point is unstable where it ends
+//! (leading multiplier `|lambda| >= 1`: it lost stability through another bifurcation on the
+//! way) yields no frequency, with a status saying so.
 
 use super::attractors::{classify_cycle, CycleClass};
 use super::fixed_points::{find_fixed_points, newton, NewtonOptions, SearchOptions};
@@ -138,6 +140,23 @@ pub fn continue_to_fold<const N: usize, M: VectorField<N>>(
         [.., (f1, q1), (f2, q2)] if q1 != q2 => Some(f2 - q2 * (f1 - f2) / (q1 - q2)),
         _ => None,
     };
+    // The branch ended; it is the saddle-node of a node only if the point followed was still
+    // stable there (at a saddle-node the leading multiplier tends to 1 from below). A point
+    // that had lost stability on the way (through another bifurcation) is no attractor near
+    // the end, so the end of the branch is not where the attracting cycle appears.
+    if !(last_multiplier < 1.0) {
+        return Fold {
+            frequency: None,
+            bracket: [f, other],
+            precision: 0.5 * (other - f).abs(),
+            last_multiplier,
+            steps,
+            frequency_extrapolated,
+            status: format!(
+                "the fixed point followed was unstable (|lambda| = {last_multiplier:.3}) where its branch ended at f = {f:.6}: not the saddle-node of an attractor"
+            ),
+        };
+    }
     Fold {
         frequency: Some(0.5 * (f + other)),
         bracket: [f, other],

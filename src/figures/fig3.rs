@@ -127,7 +127,8 @@ pub(super) fn fig3b(tick: &(dyn Fn() + Sync)) -> FigureOutput {
     let method = default_method();
     // precision 1e-6 (absolute): the folds reach f ~ 0.01, where a coarser bracket lets the
     // continuation stall on a failed corrector and report a spurious fold (at 1e-4 it did for
-    // eta >= 6, gamma_0 = 1, whose branch in fact continues below f = 0.001)
+    // eta >= 6, gamma_0 = 1, whose branch in fact continues below f = 0.001). A branch whose
+    // node lost stability before it ended gives no frequency (gamma_0 = 10, eta = 6).
     let opts = FoldOptions {
         precision: 1e-6,
         ..FoldOptions::default()
@@ -157,13 +158,13 @@ pub(super) fn fig3b(tick: &(dyn Fn() + Sync)) -> FigureOutput {
                     "f_c(eta = {}) = {}",
                     etas.iter().map(|e| e.to_string()).collect::<Vec<_>>().join(", "),
                     fs.iter()
-                        .map(|f| if f.is_finite() { fx(*f, 4) } else { "none above 0.001".into() })
+                        .map(|f| if f.is_finite() { fx(*f, 4) } else { "none".into() })
                         .collect::<Vec<_>>()
                         .join(", ")
                 ),
                 "gamma_0 = 1, eta = 0.5..8",
                 decreasing,
-                "fold continuation of the node around -pi/2 (bracket 1e-6); agree = non-increasing (within 5%) over the etas with a fold; none = the branch continues below f = 0.001",
+                "fold continuation of the node around -pi/2 (bracket 1e-6); agree = non-increasing (within 5%) over the etas with a fold; none = no saddle-node of a stable node above f = 0.001 (the branch continues below it, or the node followed has lost stability on the way: `vesicle fold` says which)",
             ));
         }
         let label = format!("γ̇_0* = {g0}");
