@@ -67,6 +67,17 @@ pub struct FixedPoint {
     pub state: Vec<f64>,
 }
 
+impl FixedPoint {
+    /// Moduli `|lambda|` of the Floquet multipliers, largest first.
+    pub fn moduli(&self) -> Vec<f64> {
+        self.multipliers
+            .iter()
+            .zip(&self.multipliers_imag)
+            .map(|(re, im)| re.hypot(*im))
+            .collect()
+    }
+}
+
 /// Why Newton's method did not converge.
 #[derive(Debug, Clone, PartialEq)]
 pub enum NewtonFailure {

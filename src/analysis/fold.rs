@@ -122,7 +122,7 @@ pub fn continue_to_fold<const N: usize, M: VectorField<N>>(
         steps += 1;
         match newton(&map, pred, Some(winding), alpha_bounds, &opts.newton) {
             Ok(fp) if state_distance(&arr(&fp.state), &pred, ti) < opts.max_jump => {
-                last_multiplier = fp.multipliers[0].hypot(fp.multipliers_imag[0]);
+                last_multiplier = fp.moduli()[0];
                 history.push((f_next, (1.0 - last_multiplier).powi(2)));
                 prev = Some((f, y));
                 f = f_next;
@@ -144,27 +144,21 @@ pub fn continue_to_fold<const N: usize, M: VectorField<N>>(
     // stable there (at a saddle-node the leading multiplier tends to 1 from below). A point
     // that had lost stability on the way (through another bifurcation) is no attractor near
     // the end, so the end of the branch is not where the attracting cycle appears.
-    if !(last_multiplier < 1.0) {
-        return Fold {
-            frequency: None,
-            bracket: [f, other],
-            precision: 0.5 * (other - f).abs(),
-            last_multiplier,
-            steps,
-            frequency_extrapolated,
-            status: format!(
-                "the fixed point followed was unstable (|lambda| = {last_multiplier:.3}) where its branch ended at f = {f:.6}: not the saddle-node of an attractor"
-            ),
-        };
-    }
+    let stable = last_multiplier < 1.0;
     Fold {
-        frequency: Some(0.5 * (f + other)),
+        frequency: stable.then_some(0.5 * (f + other)),
         bracket: [f, other],
         precision: 0.5 * (other - f).abs(),
         last_multiplier,
         steps,
         frequency_extrapolated,
-        status: "ok".into(),
+        status: if stable {
+            "ok".into()
+        } else {
+            format!(
+                "the fixed point followed was unstable (|lambda| = {last_multiplier:.3}) where its branch ended at f = {f:.6}: not the saddle-node of an attractor"
+            )
+        },
     }
 }
 

@@ -148,12 +148,7 @@ pub fn locking_window<const N: usize, M: VectorField<N>>(
     Ok(LockingWindow {
         rotation: (winding, periods),
         state: fp.state.clone(),
-        multipliers: fp
-            .multipliers
-            .iter()
-            .zip(&fp.multipliers_imag)
-            .map(|(re, im)| re.hypot(*im))
-            .collect(),
+        multipliers: fp.moduli(),
         low,
         high,
     })

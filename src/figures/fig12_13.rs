@@ -233,6 +233,10 @@ fn increasing(x: &[f64]) -> bool {
     x.windows(2).all(|w| w[1] > w[0])
 }
 
+fn decreasing(x: &[f64]) -> bool {
+    x.windows(2).all(|w| w[1] < w[0])
+}
+
 /// Fig. 12: the rigid KS vesicle.
 pub(super) fn fig12(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOutput> {
     let n_ens = if quick { 4000 } else { 20000 };
@@ -389,7 +393,7 @@ pub(super) fn fig13(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOut
         at_n[1..].iter().all(|x| *x < 0.0)
             && at_half[1..].iter().all(|x| *x > 0.0)
             && increasing(&at_half)
-            && increasing(&at_n.iter().map(|x| -x).collect::<Vec<_>>()),
+            && decreasing(&at_n),
         "maxima of the Fokker-Planck densities; agree = moving monotonically with f, to the stated side for f >= 0.1 (at f = 0.05 the peak is still at ~0)",
     ));
 
@@ -403,8 +407,9 @@ pub(super) fn fig13(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOut
         .map(|&f| periodic(Kind::Jeffery, 1000.0, f).map(|(_, s)| distribution::from_fourier(&s, 100).width))
         .collect::<Fallible<_>>()?;
     tick();
-    let steady_1000 = periodic(Kind::Jeffery, 1000.0, 0.0)
-        .map(|(_, s)| distribution::from_fourier(&s, 100).width)?;
+    // the stationary state of steady shear at the same chi (its width here, its peak below)
+    let (_, stationary) = periodic(Kind::Jeffery, 1000.0, 0.0)?;
+    let steady_1000 = distribution::from_fourier(&stationary, 100).width;
     let best = scan
         .iter()
         .enumerate()
@@ -427,7 +432,7 @@ pub(super) fn fig13(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOut
             fx(steady_1000, 4)
         ),
         "Jeffery, chi = 1000, t = n/f",
-        increasing(&scan[..6].iter().rev().copied().collect::<Vec<_>>())
+        decreasing(&scan[..6])
             && scan[0] > 0.9 * 0.5 / 3f64.sqrt(),
         "Fokker-Planck widths; agree = growing as f decreases, above 90% of the uniform width at f = 0.001. Ours levels off near the steady-flow width at the same chi (the quasi-static limit: for f -> 0 the state at t = n/f is the one the slowly varying shear has built), so the uniform limit is not reached at this chi",
     ));
@@ -499,7 +504,6 @@ pub(super) fn fig13(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOut
     }
     c = c.with(Series::points("ensemble f = 0.1", ex, ey).color(6));
     let steady = &w[4];
-    let (_, stationary) = periodic(Kind::Jeffery, 1000.0, 0.0)?;
     let peak = distribution::from_fourier(&stationary, 200).theta_max_over_pi;
     claims.push(Claim::new(
         "Sec. VII: in steady flow noise shifts the solid ellipsoid's peak slightly to positive theta, and the peak is lower (wider) at smaller chi",
@@ -513,7 +517,7 @@ pub(super) fn fig13(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOut
             chis.last().unwrap_or(&f64::NAN)
         ),
         "Jeffery, steady shear gamma = 1, chi = gamma/D",
-        peak > 0.0 && peak < 0.05 && increasing(&steady.iter().rev().copied().collect::<Vec<_>>()),
+        peak > 0.0 && peak < 0.05 && decreasing(steady),
         "stationary Fokker-Planck density; agree = 0 < theta_max/pi < 0.05 and the width decreasing in chi",
     ));
 

@@ -175,7 +175,7 @@ pub(super) fn fig5de() -> FigureOutput {
                 .map(|p| format!(
                     "theta/pi {} |lambda| {}",
                     fx(p.theta_over_pi, 3),
-                    fx(p.multipliers[0].hypot(p.multipliers_imag[0]), 4)
+                    fx(p.moduli()[0], 4)
                 ))
                 .collect::<Vec<_>>()
                 .join("; ")
