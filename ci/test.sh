@@ -7,5 +7,5 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 export CARGO_TERM_COLOR=never
 bash ci/setup-python.sh
-cargo build --release --locked
-cargo test --release --locked --features reference
+cargo build --release --locked --workspace
+cargo test --release --locked --workspace --features vesicle-cli/reference,vesicle-harness/reference

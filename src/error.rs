@@ -104,3 +104,22 @@ impl SceneError {
         }
     }
 }
+
+/// Every failure of the kernel, one variant per layer: what a downstream tool matches on when
+/// it does not care which layer failed. Each layer's own error converts into it with `?`.
+#[derive(Debug, Clone, Error, PartialEq)]
+#[non_exhaustive]
+pub enum Error {
+    /// An invalid scene or setting (the CLI's exit code 2).
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// A numerical failure of an integrator (the CLI's exit code 1).
+    #[error(transparent)]
+    Integrate(#[from] IntegrateError),
+    /// A failure of the shape geometry (ellipsoid family) at a reduced volume.
+    #[error(transparent)]
+    Geometry(#[from] crate::model::geometry::GeometryError),
+}
+
+/// `Result` with the umbrella [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -1,27 +1,88 @@
 //! # vesicle-ks
 //!
-//! Dynamics of fluid vesicles in steady and oscillatory shear flow after the generalized
-//! Keller–Skalak theory (H. Noguchi, "Dynamics of fluid vesicles in oscillatory shear flow").
+//! The kernel of the generalized Keller–Skalak (KS) dynamics of a fluid vesicle in steady and
+//! oscillatory shear flow, after H. Noguchi, *Dynamics of fluid vesicles in oscillatory shear
+//! flow*. Two state variables, the Taylor deformation `alpha` and the inclination angle
+//! `theta`, driven by the shear `gamma(t) = gamma_m + gamma_0 sin(2 pi f t)`:
 //!
-//! Layers, each depending only on those above it:
-//! 1. [`model`]: the shear protocol, the shape functions, and the three models
-//!    ([`model::Deformable`], [`model::FixedShape`] rigid / Jeffery);
-//! 2. [`integrate`]: interchangeable integrators behind [`integrate::Integrator`] (RK4, and
-//!    BDF, ESDIRK34, TR-BDF2, TSIT45 from diffsol) returning a [`integrate::Solution`] with
-//!    its [`integrate::Stats`];
-//! 3. [`scene`]: the JSON description of one experiment, validated field by field, and the
-//!    registry that maps names to models and integrators.
+//! ```text
+//! d theta/dt = gamma(t)/2 (-1 + B(alpha) cos 2 theta)
+//! d alpha/dt = (1 - (alpha/alpha_max)^2) (c S(alpha) + gamma(t) A1 sin 2 theta)
+//! ```
+//!
+//! The model, its units and the two corrections to the printed paper are in `docs/model.md`
+//! of the repository. This crate is lean on purpose (no plotting, command line or Python);
+//! the `vesicle` command line, the figures and the cross-validation harness are the member
+//! crates `vesicle-cli`, `vesicle-plot` and `vesicle-harness` of the same workspace.
+//!
+//! ## Layers
+//!
+//! Each layer depends only on the ones above it:
+//!
+//! | module | what |
+//! |---|---|
+//! | [`model`] | the shear protocol, the shape functions (the paper's V* = 0.9 fits, the ellipsoid family at any V*), and the models behind [`model::VectorField`]: [`model::Deformable`] (alpha, theta), [`model::FixedShape`] (rigid KS or Jeffery: theta only) |
+//! | [`integrate`] | the [`integrate::Integrator`] trait, RK4 (the paper's method), our DOP853, diffsol's BDF, ESDIRK34, TR-BDF2 and TSIT45, the SDE schemes; every integrator lands exactly on each requested time |
+//! | [`analysis`] | steady phases, the stroboscopic map and its fixed points, attractors, continuation, frequency responses, mean-shear measures, ensembles and the Fokker–Planck solver |
+//! | [`scene`] | one experiment as JSON, validated once (every field with its allowed range), and the registry of models and integrators |
+//! | [`error`] | one error per layer and the umbrella [`Error`] |
+//!
+//! ## Run a scene
+//!
+//! A scene is the JSON a user writes (schema in the README); validation names any bad field
+//! with its allowed range, and running it lands on every output time and on every
+//! stroboscopic time `t = n/f`:
+//!
+//! ```
+//! use vesicle_ks::scene::{Scene, SceneFile};
+//!
+//! let json = r#"{
+//!     "vesicle": {"reduced_volume": 0.9, "eta_in": 1.0, "eta_mb": 0.0, "shape": "deformable"},
+//!     "flow": {"mean": 0.0, "amplitude": 1.0, "frequency": 0.1},
+//!     "initial": {"alpha": 0.325, "theta": 0.0},
+//!     "time": {"end": 20.0, "samples": 3},
+//!     "integrator": {"method": "dop853", "rtol": 1e-9, "atol": 1e-11}
+//! }"#;
+//! let scene = Scene::new(SceneFile::parse(json, "example")?)?;
+//! let run = scene.run()?;
+//! assert_eq!(run.t, vec![0.0, 10.0, 20.0]);
+//! assert_eq!(run.strobe.n, vec![0, 1, 2]); // t = 0, 10, 20 are whole periods
+//! assert!(run.alpha.iter().all(|a| *a > 0.0 && *a < 0.356));
+//!
+//! // A bad field is an error that names it and its range.
+//! let bad = json.replace("\"eta_in\": 1.0", "\"eta_in\": -1.0");
+//! let err = Scene::new(SceneFile::parse(&bad, "bad")?).unwrap_err();
+//! assert!(err.to_string().contains("vesicle.eta_in"));
+//! # Ok::<(), vesicle_ks::Error>(())
+//! ```
+//!
+//! ## Pick an integrator and integrate a model directly
+//!
+//! Models are plain values; any [`integrate::Integrator`] integrates any
+//! [`model::VectorField`]. Here the paper's RK4 and our DOP853 agree on the rigid KS
+//! vesicle, whose angle returns exactly to its start after each period (the accumulated
+//! strain is periodic):
+//!
+//! ```
+//! use vesicle_ks::integrate::{rk4::Rk4, Explicit, Integrator, Pair};
+//! use vesicle_ks::model::{FixedShape, PaperFitV09, ShearProtocol, Viscosities};
+//!
+//! let shear = ShearProtocol::oscillatory(1.0, 0.1); // gamma_0 = 1, f = 0.1
+//! let v = Viscosities { eta_in: 1.0, eta_mb: 0.0 };
+//! let rigid = FixedShape::rigid(&PaperFitV09, v, shear);
+//! let stops = [10.0, 20.0]; // two periods
+//! let dop = Explicit::new(Pair::Dop853, 1e-10, 1e-12).integrate(&rigid, 0.0, [0.3], &stops)?;
+//! let rk4 = Rk4::new(1e-3).integrate(&rigid, 0.0, [0.3], &stops)?;
+//! assert!((dop.y[1][0] - 0.3).abs() < 1e-8);
+//! assert!((rk4.y[1][0] - dop.y[1][0]).abs() < 1e-8);
+//! # Ok::<(), vesicle_ks::Error>(())
+//! ```
 #![warn(missing_docs)]
 
 pub mod analysis;
-pub mod bench;
 pub mod error;
-pub mod figure;
-pub mod figures;
 pub mod integrate;
 pub mod model;
-pub mod progress;
-#[cfg(feature = "reference")]
-pub mod reference;
 pub mod scene;
-pub mod verify;
+
+pub use error::{Error, Result};

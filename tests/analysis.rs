@@ -264,7 +264,11 @@ fn locking_window_edges_bound_the_locked_plateau() {
     let w = locking_window(&fam, &method, 0.766, [0.3, 0.0], (-1, 1), 600, bounds, 1e-6).unwrap();
     let (lo, hi) = (w.low.frequency.unwrap(), w.high.frequency.unwrap());
     assert!(lo < 0.766 && 0.766 < hi, "{lo} {hi}");
-    assert!(w.multipliers.iter().all(|m| *m < 1.0), "{:?}", w.multipliers);
+    assert!(
+        w.multipliers.iter().all(|m| *m < 1.0),
+        "{:?}",
+        w.multipliers
+    );
     let rho = |f: f64| {
         let m = fam(f);
         let map = StroboscopicMap::new(&m, &method, 1.0 / f);
@@ -296,7 +300,10 @@ fn a_fold_is_reported_only_for_a_stable_node() {
     };
     let lost = second_cycle_fold(6.0, 10.0, &method, &opts);
     assert!(lost.frequency.is_none(), "{lost:?}");
-    assert!(lost.last_multiplier > 1.0 && lost.status.contains("unstable"), "{lost:?}");
+    assert!(
+        lost.last_multiplier > 1.0 && lost.status.contains("unstable"),
+        "{lost:?}"
+    );
     let clean = second_cycle_fold(8.0, 10.0, &method, &opts);
     let f = clean.frequency.expect("a fold at (10, 8)");
     assert!(clean.last_multiplier < 1.0, "{clean:?}");

@@ -166,10 +166,16 @@ fn membrane_viscosity_acts_as_an_interior_viscosity_weighted_by_f3() {
                 let with = tumbling_factor(&shape, Viscosities { eta_in, eta_mb }, alpha);
                 let folded = tumbling_factor(
                     &shape,
-                    Viscosities { eta_in: eta_in + f3 * eta_mb, eta_mb: 0.0 },
+                    Viscosities {
+                        eta_in: eta_in + f3 * eta_mb,
+                        eta_mb: 0.0,
+                    },
                     alpha,
                 );
-                assert!((with.value - folded.value).abs() < 1e-13, "{with:?} vs {folded:?}");
+                assert!(
+                    (with.value - folded.value).abs() < 1e-13,
+                    "{with:?} vs {folded:?}"
+                );
                 let h = 1e-6;
                 let b = |a: f64| tumbling_factor(&shape, Viscosities { eta_in, eta_mb }, a).value;
                 let fd = (b(alpha + h) - b(alpha - h)) / (2.0 * h);
@@ -179,7 +185,14 @@ fn membrane_viscosity_acts_as_an_interior_viscosity_weighted_by_f3() {
                     with.slope
                 );
             }
-            let stiff = tumbling_factor(&shape, Viscosities { eta_in: 1.0, eta_mb: 1e6 }, alpha);
+            let stiff = tumbling_factor(
+                &shape,
+                Viscosities {
+                    eta_in: 1.0,
+                    eta_mb: 1e6,
+                },
+                alpha,
+            );
             let f0 = (1.0 - alpha * alpha) / (1.0 + alpha * alpha);
             let f1 = 2.0 * alpha / (1.0 - alpha * alpha);
             let f2 = shape.f2(alpha).value;

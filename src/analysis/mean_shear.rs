@@ -128,10 +128,16 @@ pub fn locking_window<const N: usize, M: VectorField<N>>(
         .map_err(|e| format!("relaxing at f = {f_inside}: {e}"))?
         .last()
         .ok_or("no iterate")?;
-    let fp = newton(&map, y, Some(winding), alpha_bounds, &NewtonOptions {
-        max_iterations: 15,
-        ..NewtonOptions::default()
-    })
+    let fp = newton(
+        &map,
+        y,
+        Some(winding),
+        alpha_bounds,
+        &NewtonOptions {
+            max_iterations: 15,
+            ..NewtonOptions::default()
+        },
+    )
     .map_err(|e| format!("no locked cycle rho = {winding}/{periods} at f = {f_inside}: {e:?}"))?;
     let start: [f64; N] = std::array::from_fn(|i| fp.state[i]);
     let opts = |step: f64| FoldOptions {
@@ -142,8 +148,28 @@ pub fn locking_window<const N: usize, M: VectorField<N>>(
         ..FoldOptions::default()
     };
     let (low, high) = rayon::join(
-        || continue_to_fold(model_at, method, f_inside, start, winding, alpha_bounds, &opts(-1e-4)),
-        || continue_to_fold(model_at, method, f_inside, start, winding, alpha_bounds, &opts(1e-4)),
+        || {
+            continue_to_fold(
+                model_at,
+                method,
+                f_inside,
+                start,
+                winding,
+                alpha_bounds,
+                &opts(-1e-4),
+            )
+        },
+        || {
+            continue_to_fold(
+                model_at,
+                method,
+                f_inside,
+                start,
+                winding,
+                alpha_bounds,
+                &opts(1e-4),
+            )
+        },
     );
     Ok(LockingWindow {
         rotation: (winding, periods),

@@ -25,7 +25,6 @@ use crate::model::{
     VectorField, Viscosities,
 };
 use serde::{Deserialize, Serialize};
-use sha2::{Digest, Sha256};
 use std::path::Path;
 
 /// Largest number of output samples a scene may request.
@@ -224,12 +223,12 @@ impl SceneFile {
         Self::parse(&text, &path.display().to_string())
     }
 
-    /// SHA-256 of the scene's canonical JSON (fields in schema order, shortest round-trip
-    /// floats): the scene hash recorded in golden files.
-    pub fn hash(&self) -> String {
-        let canonical = serde_json::to_string(self).expect("a scene always serialises");
-        let digest = Sha256::digest(canonical.as_bytes());
-        digest.iter().map(|b| format!("{b:02x}")).collect()
+    /// The scene's canonical JSON: fields in schema order, shortest round-trip floats. Two
+    /// scenes that describe the same experiment give the same string; the harness hashes it
+    /// (`vesicle_harness::provenance::SceneHash`) for the scene hash of golden files and
+    /// outputs.
+    pub fn canonical_json(&self) -> String {
+        serde_json::to_string(self).expect("a scene always serialises")
     }
 
     /// The shear protocol of the `flow` block.

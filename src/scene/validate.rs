@@ -31,11 +31,13 @@ pub(super) fn shape_functions(v: &VesicleSpec) -> Result<Shape, SceneError> {
         .shape_functions
         // the paper's fits have no membrane-viscosity factor f3: with eta_mb > 0 the default
         // is the computed family, which has one
-        .unwrap_or(if v.reduced_volume == PaperFitV09::REDUCED_VOLUME && v.eta_mb == 0.0 {
-            ShapeSource::PaperFit
-        } else {
-            ShapeSource::Ellipsoid
-        });
+        .unwrap_or(
+            if v.reduced_volume == PaperFitV09::REDUCED_VOLUME && v.eta_mb == 0.0 {
+                ShapeSource::PaperFit
+            } else {
+                ShapeSource::Ellipsoid
+            },
+        );
     match source {
         ShapeSource::PaperFit if v.reduced_volume != PaperFitV09::REDUCED_VOLUME => Err(SceneError::invalid(
             "vesicle.reduced_volume",
@@ -60,13 +62,7 @@ pub(super) fn validate(s: &SceneFile, alpha_max: f64, alpha_rest: f64) -> Result
             "0 < eta_in <= 1e6",
         ));
     }
-    finite_in(
-        "vesicle.eta_mb",
-        v.eta_mb,
-        0.0,
-        1e6,
-        "0 <= eta_mb <= 1e6",
-    )?;
+    finite_in("vesicle.eta_mb", v.eta_mb, 0.0, 1e6, "0 <= eta_mb <= 1e6")?;
     if v.eta_mb != 0.0 && v.shape_functions == Some(ShapeSource::PaperFit) {
         return Err(SceneError::invalid(
             "vesicle.eta_mb",

@@ -137,7 +137,11 @@ mod tests {
         }
         // near the sphere the family's shapes approach it: f3 -> 1.2 as the axes -> 1
         for eps in [1e-2, 1e-3] {
-            let axes = [1.0 + eps, 1.0 - 0.4 * eps, 1.0 / ((1.0 + eps) * (1.0 - 0.4 * eps))];
+            let axes = [
+                1.0 + eps,
+                1.0 - 0.4 * eps,
+                1.0 / ((1.0 + eps) * (1.0 - 0.4 * eps)),
+            ];
             let d = f3(axes) - 1.2;
             // first order in eps (no symmetry forces a zero linear term): |d| <= ~eps
             assert!(d.abs() < 2.0 * eps, "eps {eps}: {d}");

@@ -1,0 +1,331 @@
+//! The analysis subcommands: `attractors`, `strobe-fixed-points`, `rotation-number`, `fold`,
+//! `steady-boundaries`. Each prints one JSON document on stdout.
+
+use super::{output, Failure};
+use clap::Args;
+use std::path::PathBuf;
+use vesicle_harness::provenance::SceneHash;
+use vesicle_ks::analysis::attractors::{
+    find_attractors, initial_angles, initial_state, AttractorOptions,
+};
+use vesicle_ks::analysis::fixed_points::{find_fixed_points, SearchOptions};
+use vesicle_ks::analysis::fold::{second_cycle_fold, FoldOptions};
+use vesicle_ks::analysis::mean_shear::rotation_number;
+use vesicle_ks::analysis::strobe::StroboscopicMap;
+use vesicle_ks::analysis::{default_method, steady};
+use vesicle_ks::model::{PaperFitV09, ShapeFunctions, ShearProtocol, VectorField};
+use vesicle_ks::scene::{IntegratorSpec, ModelVisitor, Scene, SceneFile};
+
+pub use vesicle_harness::progress::bar as progress;
+
+/// Scene overrides shared by the scene-based analyses.
+#[derive(Args, Debug, Clone)]
+pub struct SceneOverrides {
+    /// Scene file (JSON).
+    pub scene: PathBuf,
+    /// Override vesicle.eta_in.
+    #[arg(long)]
+    pub eta: Option<f64>,
+    /// Override flow.amplitude (gamma_0*).
+    #[arg(long)]
+    pub amplitude: Option<f64>,
+    /// Override flow.frequency (f*).
+    #[arg(long)]
+    pub frequency: Option<f64>,
+    /// Override flow.mean (gamma_m*).
+    #[arg(long)]
+    pub mean: Option<f64>,
+    /// Override integrator.method (a new method keeps none of the old one's settings).
+    #[arg(long)]
+    pub integrator: Option<String>,
+    /// Override integrator.dt (fixed-step methods).
+    #[arg(long)]
+    pub dt: Option<f64>,
+    /// Override integrator.rtol (adaptive methods).
+    #[arg(long)]
+    pub rtol: Option<f64>,
+    /// Override integrator.atol (adaptive methods).
+    #[arg(long)]
+    pub atol: Option<f64>,
+}
+
+impl SceneOverrides {
+    /// Reads the scene and applies the overrides; fails unless the shear is periodic.
+    pub fn scene(&self) -> Result<Scene, Failure> {
+        let mut spec = SceneFile::read(&self.scene)?;
+        if let Some(e) = self.eta {
+            spec.vesicle.eta_in = e;
+        }
+        if let Some(a) = self.amplitude {
+            spec.flow.amplitude = a;
+        }
+        if let Some(f) = self.frequency {
+            spec.flow.frequency = f;
+        }
+        if let Some(m) = self.mean {
+            spec.flow.mean = m;
+        }
+        if let Some(m) = &self.integrator {
+            if *m != spec.integrator.method {
+                spec.integrator = IntegratorSpec {
+                    method: m.clone(),
+                    dt: None,
+                    rtol: None,
+                    atol: None,
+                    max_steps: spec.integrator.max_steps,
+                };
+            }
+        }
+        spec.integrator.dt = self.dt.or(spec.integrator.dt);
+        spec.integrator.rtol = self.rtol.or(spec.integrator.rtol);
+        spec.integrator.atol = self.atol.or(spec.integrator.atol);
+        let scene = Scene::new(spec)?;
+        if scene.spec.shear().period().is_none() {
+            return Err(Failure::invalid(
+                "this analysis needs periodic shear: flow.amplitude > 0 and flow.frequency > 0",
+            ));
+        }
+        Ok(scene)
+    }
+}
+
+fn check_positive(name: &str, v: f64, hi: f64) -> Result<(), Failure> {
+    if v.is_finite() && v > 0.0 && v <= hi {
+        Ok(())
+    } else {
+        Err(Failure::invalid(format!(
+            "invalid --{name} = {v}: allowed 0 < {name} <= {hi}"
+        )))
+    }
+}
+
+/// `vesicle attractors`.
+pub fn attractors(
+    o: &SceneOverrides,
+    initial_thetas: usize,
+    initial_alpha: Option<f64>,
+    periods: usize,
+) -> Result<(), Failure> {
+    if !(1..=100_000).contains(&initial_thetas) {
+        return Err(Failure::invalid(format!(
+            "invalid --initial-thetas = {initial_thetas}: allowed 1..=100000"
+        )));
+    }
+    if !(1..=10_000_000).contains(&periods) {
+        return Err(Failure::invalid(format!(
+            "invalid --periods = {periods}: allowed 1..=10000000"
+        )));
+    }
+    let scene = o.scene()?;
+    let alpha = match (initial_alpha, scene.spec.initial.alpha) {
+        (Some(a), _) => {
+            if !(a.is_finite() && a > 0.0 && a < PaperFitV09.alpha_max()) {
+                return Err(Failure::invalid(format!(
+                    "invalid --initial-alpha = {a}: allowed 0 < alpha < {}",
+                    PaperFitV09.alpha_max()
+                )));
+            }
+            a
+        }
+        (None, Some(a)) => a,
+        (None, None) => PaperFitV09.alpha_rest(),
+    };
+    let shear = scene.spec.shear();
+    let mut opts = AttractorOptions::default();
+    opts.convergence.max_periods = periods;
+    struct V<'a> {
+        scene: &'a Scene,
+        shear: ShearProtocol,
+        alpha: f64,
+        n: usize,
+        opts: AttractorOptions,
+    }
+    impl ModelVisitor for V<'_> {
+        type Output = serde_json::Value;
+        fn visit<const N: usize, M: VectorField<N>>(
+            self,
+            model: &M,
+            _y0: [f64; N],
+        ) -> serde_json::Value {
+            let period = self.shear.period().expect("checked periodic");
+            let map = StroboscopicMap::new(model, &self.scene.method, period);
+            let init: Vec<(f64, [f64; N])> = initial_angles(self.n)
+                .into_iter()
+                .map(|x| {
+                    (
+                        x,
+                        initial_state::<N>(map.theta_idx, self.alpha, x * std::f64::consts::PI),
+                    )
+                })
+                .collect();
+            let pb = progress(init.len() as u64, "attractors");
+            let table = find_attractors(&map, &self.shear, &init, &self.opts, &|| pb.inc(1));
+            pb.finish_and_clear();
+            serde_json::to_value(table).expect("serialisable")
+        }
+    }
+    let mut doc = scene.visit(V {
+        scene: &scene,
+        shear,
+        alpha,
+        n: initial_thetas,
+        opts,
+    });
+    if let Some(obj) = doc.as_object_mut() {
+        obj.remove("assignment");
+        obj.insert("scene_hash".into(), scene.spec.hash().into());
+        obj.insert(
+            "integrator".into(),
+            super::output::integrator_doc(&scene.method),
+        );
+        obj.insert("initial_alpha".into(), alpha.into());
+        obj.insert(
+            "convergence".into(),
+            serde_json::to_value(opts.convergence).expect("serialisable"),
+        );
+    }
+    output::write_json(&doc, None)
+}
+
+/// `vesicle strobe-fixed-points`.
+pub fn fixed_points(o: &SceneOverrides, seeds: usize) -> Result<(), Failure> {
+    if !(1..=10_000).contains(&seeds) {
+        return Err(Failure::invalid(format!(
+            "invalid --seeds = {seeds}: allowed 1..=10000"
+        )));
+    }
+    let scene = o.scene()?;
+    let shear = scene.spec.shear();
+    let opts = SearchOptions {
+        seeds_theta: seeds,
+        ..SearchOptions::default()
+    };
+    struct V<'a> {
+        scene: &'a Scene,
+        shear: ShearProtocol,
+        opts: SearchOptions,
+    }
+    impl ModelVisitor for V<'_> {
+        type Output = serde_json::Value;
+        fn visit<const N: usize, M: VectorField<N>>(
+            self,
+            model: &M,
+            _y0: [f64; N],
+        ) -> serde_json::Value {
+            let map = StroboscopicMap::new(
+                model,
+                &self.scene.method,
+                self.shear.period().expect("checked periodic"),
+            );
+            let alpha0 = self
+                .scene
+                .spec
+                .initial
+                .alpha
+                .unwrap_or(PaperFitV09.alpha_rest());
+            let fps = find_fixed_points(
+                &map,
+                alpha0,
+                (1e-6, PaperFitV09.alpha_max() - 1e-6),
+                &self.opts,
+            );
+            serde_json::json!({ "fixed_points": fps })
+        }
+    }
+    let mut doc = scene.visit(V {
+        scene: &scene,
+        shear,
+        opts,
+    });
+    if let Some(obj) = doc.as_object_mut() {
+        obj.insert("scene_hash".into(), scene.spec.hash().into());
+        obj.insert(
+            "integrator".into(),
+            super::output::integrator_doc(&scene.method),
+        );
+        obj.insert(
+            "newton".into(),
+            serde_json::to_value(opts).expect("serialisable"),
+        );
+    }
+    output::write_json(&doc, None)
+}
+
+/// `vesicle rotation-number`.
+pub fn rotation(o: &SceneOverrides, transient: usize, periods: usize) -> Result<(), Failure> {
+    if periods == 0 || periods > 10_000_000 || transient > 10_000_000 {
+        return Err(Failure::invalid("invalid --periods / --transient-periods: allowed 1 <= periods <= 1e7, transient <= 1e7"));
+    }
+    let scene = o.scene()?;
+    let shear = scene.spec.shear();
+    struct V<'a> {
+        scene: &'a Scene,
+        shear: ShearProtocol,
+        transient: usize,
+        periods: usize,
+    }
+    impl ModelVisitor for V<'_> {
+        type Output = Result<f64, vesicle_ks::error::IntegrateError>;
+        fn visit<const N: usize, M: VectorField<N>>(self, model: &M, y0: [f64; N]) -> Self::Output {
+            let map = StroboscopicMap::new(
+                model,
+                &self.scene.method,
+                self.shear.period().expect("checked periodic"),
+            );
+            rotation_number(&map, y0, self.transient, self.periods)
+        }
+    }
+    let rho = scene.visit(V {
+        scene: &scene,
+        shear,
+        transient,
+        periods,
+    })?;
+    let doc = serde_json::json!({
+        "rotation_number": rho,
+        "convention": "pi-rotations of theta per shear period; negative = clockwise (theta decreasing)",
+        "transient_periods": transient,
+        "periods": periods,
+        "error_bound": 1.0 / periods as f64,
+        "scene_hash": scene.spec.hash(),
+        "integrator": super::output::integrator_doc(&scene.method),
+    });
+    output::write_json(&doc, None)
+}
+
+/// `vesicle fold`.
+pub fn fold(eta: f64, amplitude: f64, precision: f64) -> Result<(), Failure> {
+    check_positive("eta", eta, 1e6)?;
+    check_positive("amplitude", amplitude, 1e4)?;
+    if !(precision.is_finite() && (1e-8..=0.1).contains(&precision)) {
+        return Err(Failure::invalid(format!(
+            "invalid --precision = {precision}: allowed 1e-8 <= precision <= 0.1"
+        )));
+    }
+    let method = default_method();
+    let opts = FoldOptions {
+        precision,
+        ..FoldOptions::default()
+    };
+    let fold = second_cycle_fold(eta, amplitude, &method, &opts);
+    let mut doc = serde_json::to_value(&fold).expect("serialisable");
+    if let Some(obj) = doc.as_object_mut() {
+        obj.insert("eta_in".into(), eta.into());
+        obj.insert("amplitude".into(), amplitude.into());
+        obj.insert("mean".into(), 0.0.into());
+        obj.insert("integrator".into(), super::output::integrator_doc(&method));
+    }
+    output::write_json(&doc, None)
+}
+
+/// `vesicle steady-boundaries`.
+pub fn steady_boundaries(shear: f64, precision: f64) -> Result<(), Failure> {
+    check_positive("shear", shear, 1e4)?;
+    if !(precision.is_finite() && (1e-6..=1.0).contains(&precision)) {
+        return Err(Failure::invalid(format!(
+            "invalid --precision = {precision}: allowed 1e-6 <= precision <= 1"
+        )));
+    }
+    let b = steady::boundaries(&PaperFitV09, shear, precision)?;
+    output::write_json(&serde_json::to_value(b).expect("serialisable"), None)
+}

@@ -1,0 +1,203 @@
+//! `vesicle bench work-precision`: ours and the peers side by side in one run (needs the
+//! `reference` feature and `bash ci/setup-bench.sh`). Writes JSON, a markdown table and a
+//! log-log plot into `--out` (default `bench/results`).
+
+use super::Failure;
+use std::path::PathBuf;
+use vesicle_harness::bench::{self, Row};
+use vesicle_ks::integrate::{Explicit, Method, Pair};
+use vesicle_ks::scene::{Scene, SceneFile};
+
+/// Options of the work-precision run.
+pub struct Options {
+    /// One scene, three tolerances, for CI (checks the ratios are computed; asserts no time).
+    pub quick: bool,
+    /// Output directory.
+    pub out: PathBuf,
+}
+
+fn scene_files(quick: bool) -> Result<Vec<PathBuf>, Failure> {
+    let dir = vesicle_harness::repo_root().join("bench").join("scenes");
+    let mut v: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .map_err(|e| Failure::io(format!("cannot read {}: {e}", dir.display())))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    v.sort();
+    if quick {
+        v.retain(|p| p.ends_with("tt.json"));
+    }
+    Ok(v)
+}
+
+/// Runs the benchmark.
+pub fn work_precision(opts: Options) -> Result<(), Failure> {
+    use vesicle_harness::reference::peers;
+    let ref_err = |e: vesicle_harness::reference::ReferenceError| Failure::io(e.to_string());
+    let (rtols, dts): (Vec<f64>, Vec<f64>) = if opts.quick {
+        (vec![1e-4, 1e-6, 1e-9], vec![1e-2, 1e-3])
+    } else {
+        (bench::RTOLS.to_vec(), bench::DTS.to_vec())
+    };
+    let budget = if opts.quick { 0.05 } else { 0.3 };
+    let repeats = if opts.quick { 2 } else { 3 };
+    let mut rows: Vec<Row> = Vec::new();
+    let mut names = Vec::new();
+    let mut overhead = Vec::new();
+    let files = scene_files(opts.quick)?;
+    let ours = bench::our_methods(&rtols, &dts);
+    let peer_names = peers::peer_names().map_err(ref_err)?;
+    let pb = vesicle_harness::progress::bar(
+        (files.len() * (ours.len() + peer_names.len() * rtols.len())) as u64,
+        "work-precision",
+    );
+    for file in &files {
+        let spec = SceneFile::read(file)?;
+        let name = file
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("scene")
+            .to_string();
+        let scene = Scene::new(spec.clone())?;
+        let reference = peers::reference(&spec, &name, &scene.times).map_err(ref_err)?;
+        for m in &ours {
+            rows.push(bench::our_row(&scene, &name, &reference, m, budget));
+            pb.inc(1);
+        }
+        for peer in &peer_names {
+            for &r in &rtols {
+                rows.push(peers::peer_row(&spec, &name, peer, r, &reference, repeats));
+                pb.inc(1);
+            }
+        }
+        // Overhead of our explicit methods: wall time against RHS evaluations x RHS cost.
+        let traj = scene
+            .run_with(&Method::Explicit(Explicit::new(Pair::Dop853, 1e-9, 1e-11)))
+            .map_err(|e| Failure::io(e.to_string()))?;
+        let cost = bench::rhs_cost(&scene, &traj);
+        for r in rows.iter().filter(|r| {
+            r.scene == name
+                && r.library == "vesicle-ks"
+                && ["rk4", "dop853"].contains(&r.solver.as_str())
+        }) {
+            if let (Some(w), Some(n)) = (r.wall_min, r.rhs_evals) {
+                overhead.push(serde_json::json!({"scene": name, "solver": r.solver, "rtol": r.rtol, "dt": r.dt, "wall_over_rhs_cost": w / (n as f64 * cost), "rhs_ns": cost * 1e9}));
+            }
+        }
+        names.push(name);
+    }
+    pb.finish_and_clear();
+
+    // Batch: 1000 initial angles of the TT scene at rtol 1e-8.
+    let tt = files
+        .iter()
+        .find(|p| p.ends_with("tt.json"))
+        .ok_or_else(|| Failure::io("bench/scenes/tt.json missing"))?;
+    let tt_spec = SceneFile::read(tt)?;
+    let tt_scene = Scene::new(tt_spec.clone())?;
+    let n = if opts.quick { 200 } else { 1000 };
+    let thetas: Vec<f64> = (0..n)
+        .map(|i| -std::f64::consts::FRAC_PI_2 + std::f64::consts::PI * i as f64 / n as f64)
+        .collect();
+    let method = Method::Explicit(Explicit::new(Pair::Dop853, 1e-8, 1e-10));
+    let (t1, th1) = bench::batch(&tt_scene, &thetas, &method, 1).map_err(Failure::io)?;
+    let (t2, th2) = bench::batch(&tt_scene, &thetas, &method, 2).map_err(Failure::io)?;
+    let identical = th1 == th2;
+    let mut batch = vec![
+        serde_json::json!({"solver": "ours dop853", "threads": 1, "wall_min": t1}),
+        serde_json::json!({"solver": "ours dop853", "threads": 2, "wall_min": t2, "speedup": t1 / t2, "bit_identical_to_1_thread": identical}),
+    ];
+    for peer in ["diffrax-Tsit5", "diffrax-Dopri8", "numbalsoda-DOP853"] {
+        match peers::peer_batch(&tt_spec, peer, 1e-8, &thetas, tt_spec.time.end) {
+            Ok((_, _, th)) if th.len() != thetas.len() => {
+                batch.push(serde_json::json!({"solver": peer, "failure": format!("returned {} final angles for {} starts", th.len(), thetas.len())}))
+            }
+            Ok((w, c, th)) => {
+                let dev = th
+                    .iter()
+                    .zip(&th2)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
+                batch.push(serde_json::json!({"solver": peer, "wall_min": w, "compile_seconds": c, "ratio_to_ours_2_threads": w / t2, "max_final_theta_difference_to_ours": dev}));
+            }
+            Err(e) => batch.push(serde_json::json!({"solver": peer, "failure": e})),
+        }
+    }
+
+    let versions = peers::versions().map_err(ref_err)?;
+    let machine = machine();
+    let doc = serde_json::json!({
+        "schema_version": super::SCHEMA_VERSION,
+        "quick": opts.quick,
+        "machine": machine,
+        "versions": versions,
+        "error_measure": "max over 200 evenly spaced times of |alpha - ref| and |theta - ref|; reference SciPy DOP853 rtol 1e-13 checked against diffrax Dopri8 rtol 1e-13",
+        "timing": "minimum (and median) wall time of repeated runs after one warm-up; JIT compile time separate",
+        "rows": rows,
+        "overhead": overhead,
+        "batch": batch,
+    });
+    std::fs::create_dir_all(&opts.out)
+        .map_err(|e| Failure::io(format!("{}: {e}", opts.out.display())))?;
+    let stem = if opts.quick {
+        "work-precision-quick"
+    } else {
+        "work-precision"
+    };
+    std::fs::write(
+        opts.out.join(format!("{stem}.json")),
+        serde_json::to_string_pretty(&doc).expect("json") + "\n",
+    )
+    .map_err(|e| Failure::io(e.to_string()))?;
+    let mut md = format!("# Work-precision benchmark{}\n\nMachine: {}\n\nError: max over 200 evenly spaced times of |alpha - ref|, |theta - ref| (reference: SciPy DOP853 at rtol 1e-13, checked against diffrax Dopri8). Time: minimum wall time of repeats after a warm-up; `time / ours` > 1 means ours is faster.\n", if opts.quick { " (quick)" } else { "" }, machine["description"].as_str().unwrap_or("?"));
+    md += &bench::summary(&rows, &names);
+    md += "\n## Overhead of our explicit methods (wall time / (RHS evaluations x one RHS))\n\n| scene | solver | setting | ratio | ns per RHS |\n|---|---|---|---|---|\n";
+    for o in &overhead {
+        md += &format!(
+            "| {} | {} | {} | {:.2} | {:.1} |\n",
+            o["scene"].as_str().unwrap_or(""),
+            o["solver"].as_str().unwrap_or(""),
+            o["rtol"]
+                .as_f64()
+                .map(|r| format!("rtol {r:.0e}"))
+                .or_else(|| o["dt"].as_f64().map(|d| format!("dt {d:.0e}")))
+                .unwrap_or_default(),
+            o["wall_over_rhs_cost"].as_f64().unwrap_or(f64::NAN),
+            o["rhs_ns"].as_f64().unwrap_or(f64::NAN)
+        );
+    }
+    md += &format!(
+        "\n## Batch: {n} initial angles of the TT scene at rtol 1e-8\n\n```json\n{}\n```\n",
+        serde_json::to_string_pretty(&batch).expect("json")
+    );
+    std::fs::write(opts.out.join(format!("{stem}.md")), &md)
+        .map_err(|e| Failure::io(e.to_string()))?;
+    let mut fig = bench::plot(&rows, &names);
+    // The figure writes NAME.json with its plot data: keep it apart from the results JSON.
+    fig.name = format!("{stem}-plot");
+    fig.write(&opts.out)
+        .map_err(|e| Failure::io(e.to_string()))?;
+    // Quick mode checks that the ratios were computed for every library that ran.
+    if opts.quick && !md.contains("| vesicle-ks |") {
+        return Err(Failure::io(
+            "quick benchmark computed no row for vesicle-ks".to_string(),
+        ));
+    }
+    print!("{md}");
+    Ok(())
+}
+
+fn machine() -> serde_json::Value {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    let cores = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    serde_json::json!({"cpu": cpu, "cores": cores, "description": format!("{cpu}, {cores} cores (shared, noisy: ratios under ~1.5x are ties)")})
+}

@@ -1,0 +1,456 @@
+//! `vesicle` subcommands (clap). Each returns a [`Failure`] that maps to an exit code.
+
+mod analysis;
+#[cfg(feature = "reference")]
+mod bench;
+mod distribution;
+mod figures;
+mod output;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use vesicle_ks::analysis::steady;
+use vesicle_ks::error::{IntegrateError, SceneError};
+use vesicle_ks::integrate::METHODS;
+use vesicle_ks::model::{PaperFitV09, Viscosities};
+use vesicle_ks::scene::{Scene, SceneFile, MODELS};
+
+/// Version of the JSON documents `vesicle` writes.
+pub const SCHEMA_VERSION: u32 = 1;
+
+#[derive(Parser)]
+#[command(
+    name = "vesicle",
+    version,
+    about = "Generalized Keller-Skalak vesicle dynamics in shear flow",
+    args_conflicts_with_subcommands = true
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Integrate one scene and write its trajectory as JSON.
+    Run {
+        /// Scene file (JSON).
+        scene: PathBuf,
+        /// Override integrator.method.
+        #[arg(long)]
+        integrator: Option<String>,
+        /// Override integrator.dt (fixed-step methods).
+        #[arg(long, allow_negative_numbers = true)]
+        dt: Option<f64>,
+        /// Override integrator.rtol (adaptive methods).
+        #[arg(long, allow_negative_numbers = true)]
+        rtol: Option<f64>,
+        /// Override integrator.atol (adaptive methods).
+        #[arg(long, allow_negative_numbers = true)]
+        atol: Option<f64>,
+        /// Write to this file (atomically) instead of stdout.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Steady shear: phase (TT/TB/SW) and the TT fixed point.
+    Steady {
+        /// Viscosity contrast eta_in*.
+        #[arg(long, allow_negative_numbers = true)]
+        eta: f64,
+        /// Reduced shear rate gamma*.
+        #[arg(long, allow_negative_numbers = true)]
+        shear: f64,
+        /// Reduced volume (0.9: the paper's fits; other values in [0.6, 0.99]: the ellipsoid geometry).
+        #[arg(long, default_value_t = 0.9, allow_negative_numbers = true)]
+        v_star: f64,
+    },
+    /// Print the registry of models and integrators.
+    List,
+    /// Ellipsoid geometry of the shape family at a reduced volume.
+    Geometry {
+        /// Reduced volume V* (0.6 to 0.99).
+        #[arg(long, allow_negative_numbers = true)]
+        v_star: f64,
+        /// A Taylor deformation on the family (0 <= alpha < alpha_max) to report axes, f2, F and S at.
+        #[arg(long, allow_negative_numbers = true)]
+        alpha: Option<f64>,
+    },
+    /// Run every golden scene with every integrator and compare with the golden data.
+    Verify {
+        /// Print the table as JSON instead of markdown.
+        #[arg(long)]
+        json: bool,
+        /// Golden directory (default: this source tree's tests/golden).
+        #[arg(long)]
+        golden: Option<PathBuf>,
+    },
+    /// Golden snapshots (needs the `reference` feature and the Python environment).
+    Golden {
+        #[command(subcommand)]
+        action: GoldenAction,
+    },
+    /// Benchmarks (work-precision against the peers; needs the `reference` feature).
+    Bench {
+        #[command(subcommand)]
+        action: BenchAction,
+    },
+    /// Angular distribution of a noisy fixed-shape scene (ensemble or Fokker-Planck).
+    Distribution(distribution::DistributionArgs),
+    /// Attractors of the stroboscopic map and their basins over initial angles (JSON).
+    Attractors {
+        #[command(flatten)]
+        scene: analysis::SceneOverrides,
+        /// Number of initial angles theta_int/pi = -0.5 + k/N.
+        #[arg(long, default_value_t = 64)]
+        initial_thetas: usize,
+        /// Initial alpha (default: the scene's initial.alpha, else the rest shape).
+        #[arg(long)]
+        initial_alpha: Option<f64>,
+        /// Cap on the shear periods per initial condition.
+        #[arg(long, default_value_t = 4000)]
+        periods: usize,
+    },
+    /// Fixed points of the stroboscopic map (stable and saddles) by Newton, with Floquet multipliers (JSON).
+    StrobeFixedPoints {
+        #[command(flatten)]
+        scene: analysis::SceneOverrides,
+        /// Number of seed angles for the multi-start Newton search.
+        #[arg(long, default_value_t = 48)]
+        seeds: usize,
+    },
+    /// Rotation number: pi-rotations of theta per shear period (negative = clockwise) (JSON).
+    RotationNumber {
+        #[command(flatten)]
+        scene: analysis::SceneOverrides,
+        /// Periods discarded as transient.
+        #[arg(long, default_value_t = 200)]
+        transient_periods: usize,
+        /// Periods measured.
+        #[arg(long, default_value_t = 1000)]
+        periods: usize,
+    },
+    /// Saddle-node frequency of the second limit cycle (around theta = -pi/2), zero mean shear (JSON).
+    Fold {
+        /// Viscosity contrast eta_in*.
+        #[arg(long)]
+        eta: f64,
+        /// Shear amplitude gamma_0*.
+        #[arg(long)]
+        amplitude: f64,
+        /// Bracket half-width on f* at which the continuation stops.
+        #[arg(long, default_value_t = 1e-5)]
+        precision: f64,
+    },
+    /// Compute one figure of the paper and write NAME.png, .svg and .json (see `vesicle reproduce`).
+    Figure {
+        /// Figure name: 2c, 3a, 3b, 4a, 4b, 4c, 5a, 5bc, 5de, 6, 7, 8, 9, 10, 11, 12, 13.
+        name: String,
+        /// Output folder.
+        #[arg(long, default_value = "figures")]
+        out: PathBuf,
+        /// Figures 12-13: fewer trajectories and a shorter chi range (for a quick look).
+        #[arg(long)]
+        quick: bool,
+    },
+    /// Every figure of Secs. III-VII and report.md with the claims table.
+    Reproduce {
+        /// Output folder.
+        #[arg(long, default_value = "reproduce")]
+        out: PathBuf,
+    },
+    /// Steady-flow phase boundaries eta_TT-end and eta_TB-start at one shear rate, by bisection (JSON).
+    SteadyBoundaries {
+        /// Reduced shear rate gamma*.
+        #[arg(long)]
+        shear: f64,
+        /// Bisection bracket half-width on eta_in*.
+        #[arg(long, default_value_t = 1e-3)]
+        precision: f64,
+    },
+}
+
+#[derive(Subcommand)]
+enum BenchAction {
+    /// Error against time for ours and every peer on the benchmark scenes.
+    WorkPrecision {
+        /// One scene at three tolerances (for CI; checks the table is computed).
+        #[arg(long)]
+        quick: bool,
+        /// Output directory.
+        #[arg(long, default_value = "bench/results")]
+        out: PathBuf,
+    },
+    /// Width at chi = 1000, f = 0.1 (Jeffery) to 3 digits: Fokker-Planck against the ensemble,
+    /// side by side, and the ensemble's throughput on 1 and 2 threads (writes noise.md/.json).
+    Noise {
+        /// Ensemble size of the measured run (the 3-digit cost is extrapolated from it).
+        #[arg(long, default_value_t = 4000)]
+        trajectories: usize,
+        /// Shear periods per path.
+        #[arg(long, default_value_t = 100)]
+        periods: usize,
+        /// Output directory.
+        #[arg(long, default_value = "bench/results")]
+        out: PathBuf,
+    },
+}
+
+#[derive(Subcommand)]
+enum GoldenAction {
+    /// Regenerate golden files from SciPy and diffrax (all golden scenes, or the given ones).
+    Regenerate {
+        /// Golden scene files (default: every file in tests/golden/scenes).
+        scenes: Vec<PathBuf>,
+        /// Golden directory (default: this source tree's tests/golden).
+        #[arg(long)]
+        golden: Option<PathBuf>,
+    },
+}
+
+/// A failed command: its message and exit code.
+pub struct Failure {
+    code: i32,
+    message: String,
+}
+
+impl From<SceneError> for Failure {
+    fn from(e: SceneError) -> Self {
+        Failure {
+            code: 2,
+            message: e.to_string(),
+        }
+    }
+}
+
+impl From<IntegrateError> for Failure {
+    fn from(e: IntegrateError) -> Self {
+        let code = if matches!(e, IntegrateError::InvalidSetting { .. }) {
+            2
+        } else {
+            1
+        };
+        Failure {
+            code,
+            message: e.to_string(),
+        }
+    }
+}
+
+impl Failure {
+    fn invalid(message: impl Into<String>) -> Self {
+        Failure {
+            code: 2,
+            message: message.into(),
+        }
+    }
+    fn io(message: impl Into<String>) -> Self {
+        Failure {
+            code: 1,
+            message: message.into(),
+        }
+    }
+}
+
+/// Parses the command line, runs it, and returns the exit code.
+pub fn main() -> i32 {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return code;
+        }
+    };
+    match dispatch(cli.command) {
+        Ok(()) => 0,
+        Err(f) => {
+            eprintln!("error: {}", f.message);
+            f.code
+        }
+    }
+}
+
+#[cfg(feature = "reference")]
+fn regenerate(scenes: Vec<PathBuf>, golden: Option<PathBuf>) -> Result<(), Failure> {
+    use vesicle_harness::reference::ReferenceError;
+    let dir = golden.unwrap_or_else(vesicle_harness::verify::golden::default_dir);
+    let written =
+        vesicle_harness::reference::regenerate::regenerate(&dir, &scenes).map_err(|e| match e {
+            ReferenceError::MissingEnvironment { .. } => Failure::invalid(e.to_string()),
+            other => Failure::io(other.to_string()),
+        })?;
+    for p in written {
+        eprintln!("wrote {}", p.display());
+    }
+    Ok(())
+}
+
+#[cfg(feature = "reference")]
+fn work_precision(quick: bool, out: PathBuf) -> Result<(), Failure> {
+    bench::work_precision(bench::Options { quick, out })
+}
+
+#[cfg(not(feature = "reference"))]
+fn work_precision(_quick: bool, _out: PathBuf) -> Result<(), Failure> {
+    Err(Failure::invalid("`bench work-precision` runs the peers through the Python bridge: `bash ci/setup-bench.sh`, then `cargo run --release --features vesicle-cli/reference -- bench work-precision`"))
+}
+
+/// `vesicle bench noise`: runs [`vesicle_harness::bench::noise::run`], prints the Markdown and
+/// writes `noise.md` and `noise.json` into `out`.
+fn bench_noise(trajectories: usize, periods: usize, out: &std::path::Path) -> Result<(), Failure> {
+    if !(2..=10_000_000).contains(&trajectories) || !(1..=100_000).contains(&periods) {
+        return Err(Failure::invalid(format!(
+            "invalid --trajectories {trajectories} / --periods {periods}: allowed 2 <= trajectories <= 1e7, 1 <= periods <= 1e5"
+        )));
+    }
+    let r = vesicle_harness::bench::noise::run(vesicle_harness::bench::noise::NoiseBenchOptions {
+        trajectories,
+        periods,
+    })
+    .map_err(|message| Failure { code: 1, message })?;
+    let md = r.markdown();
+    print!("{md}");
+    std::fs::create_dir_all(out)
+        .map_err(|e| Failure::io(format!("cannot create {}: {e}", out.display())))?;
+    std::fs::write(out.join("noise.md"), &md)
+        .and_then(|_| {
+            std::fs::write(
+                out.join("noise.json"),
+                serde_json::to_string_pretty(&r).unwrap_or_default(),
+            )
+        })
+        .map_err(|e| Failure::io(format!("cannot write into {}: {e}", out.display())))
+}
+
+#[cfg(not(feature = "reference"))]
+fn regenerate(_scenes: Vec<PathBuf>, _golden: Option<PathBuf>) -> Result<(), Failure> {
+    Err(Failure::invalid("`golden regenerate` needs the Python bridge: build with `cargo run --release --features vesicle-cli/reference -- golden regenerate` after `bash ci/setup-python.sh`"))
+}
+
+fn dispatch(command: Command) -> Result<(), Failure> {
+    match command {
+        Command::Run {
+            scene,
+            integrator,
+            dt,
+            rtol,
+            atol,
+            out,
+        } => {
+            let mut spec = SceneFile::read(&scene)?;
+            if let Some(m) = integrator {
+                if m != spec.integrator.method {
+                    // A new method keeps no settings of the old one.
+                    spec.integrator = vesicle_ks::scene::IntegratorSpec {
+                        method: m,
+                        dt: None,
+                        rtol: None,
+                        atol: None,
+                        max_steps: spec.integrator.max_steps,
+                    };
+                }
+            }
+            spec.integrator.dt = dt.or(spec.integrator.dt);
+            spec.integrator.rtol = rtol.or(spec.integrator.rtol);
+            spec.integrator.atol = atol.or(spec.integrator.atol);
+            let scene = Scene::new(spec)?;
+            let traj = scene.run()?;
+            let doc = output::run_document(&scene, &traj);
+            output::write_json(&doc, out.as_deref())
+        }
+        Command::Steady { eta, shear, v_star } => {
+            if !(eta.is_finite() && eta > 0.0 && eta <= 1e6) {
+                return Err(Failure::invalid(format!(
+                    "invalid --eta = {eta}: allowed 0 < eta <= 1e6"
+                )));
+            }
+            if !(shear.is_finite() && shear > 0.0 && shear <= 1e4) {
+                return Err(Failure::invalid(format!(
+                    "invalid --shear = {shear}: allowed 0 < shear <= 1e4"
+                )));
+            }
+            let v = Viscosities {
+                eta_in: eta,
+                eta_mb: 0.0,
+            };
+            let state = if v_star == PaperFitV09::REDUCED_VOLUME {
+                steady::classify(&PaperFitV09, v, shear)?
+            } else {
+                let shape = vesicle_ks::model::EllipsoidFamily::cached(v_star)
+                    .map_err(|e| Failure::invalid(format!("invalid --v-star = {v_star}: {e}")))?;
+                steady::classify(&shape, v, shear)?
+            };
+            output::write_json(&serde_json::to_value(state).expect("serialisable"), None)
+        }
+        Command::Verify { json, golden } => {
+            let dir = golden.unwrap_or_else(vesicle_harness::verify::golden::default_dir);
+            let rows =
+                vesicle_harness::verify::verify(&dir, &vesicle_harness::verify::verify_methods())
+                    .map_err(|e| Failure::io(e.to_string()))?;
+            let failed = rows.iter().filter(|r| !r.outcome.ok()).count();
+            if json {
+                output::write_json(
+                    &serde_json::json!({"schema_version": SCHEMA_VERSION, "rows": rows, "failed": failed}),
+                    None,
+                )?;
+            } else {
+                print!("{}", vesicle_harness::verify::markdown(&rows));
+                println!("\n{} rows, {} failed", rows.len(), failed);
+            }
+            if failed > 0 {
+                return Err(Failure::io(format!("{failed} verify rows failed")));
+            }
+            Ok(())
+        }
+        Command::Golden {
+            action: GoldenAction::Regenerate { scenes, golden },
+        } => regenerate(scenes, golden),
+        Command::Geometry { v_star, alpha } => {
+            let report = vesicle_ks::model::geometry::geometry_report(v_star, alpha)
+                .map_err(|e| Failure::invalid(format!("invalid geometry request: {e}")))?;
+            output::write_json(&serde_json::to_value(report).expect("serialisable"), None)
+        }
+        Command::Bench {
+            action: BenchAction::WorkPrecision { quick, out },
+        } => work_precision(quick, out),
+        Command::Bench {
+            action:
+                BenchAction::Noise {
+                    trajectories,
+                    periods,
+                    out,
+                },
+        } => bench_noise(trajectories, periods, &out),
+        Command::Distribution(args) => distribution::run(args),
+        Command::Attractors {
+            scene,
+            initial_thetas,
+            initial_alpha,
+            periods,
+        } => analysis::attractors(&scene, initial_thetas, initial_alpha, periods),
+        Command::StrobeFixedPoints { scene, seeds } => analysis::fixed_points(&scene, seeds),
+        Command::RotationNumber {
+            scene,
+            transient_periods,
+            periods,
+        } => analysis::rotation(&scene, transient_periods, periods),
+        Command::Fold {
+            eta,
+            amplitude,
+            precision,
+        } => analysis::fold(eta, amplitude, precision),
+        Command::SteadyBoundaries { shear, precision } => {
+            analysis::steady_boundaries(shear, precision)
+        }
+        Command::Figure { name, out, quick } => figures::figure(&name, &out, quick),
+        Command::Reproduce { out } => {
+            std::fs::create_dir_all(&out)
+                .map_err(|e| Failure::io(format!("cannot create {}: {e}", out.display())))?;
+            figures::reproduce(&out)
+        }
+        Command::List => {
+            let doc = serde_json::json!({ "models": MODELS, "integrators": METHODS });
+            output::write_json(&doc, None)
+        }
+    }
+}

@@ -1,0 +1,544 @@
+//! Figs. 12 and 13 (Sec. VII): angular distributions of a fixed-shape vesicle with thermal
+//! noise in oscillatory shear (`gamma_m = 0`, `gamma_0 = 1`): the rigid KS vesicle
+//! (V* = 0.9, eta_in = 1, B = 1.70) and Jeffery's solid ellipsoid (B = f0 f1 = 0.588).
+//!
+//! Distributions and widths come from the Fokker–Planck solver
+//! ([`vesicle_ks::analysis::fokker_planck`]; no sampling noise); ensembles of stochastic Heun paths
+//! check them at a few points, and each check is a [`Claim`] (agreement within three standard
+//! errors of the ensemble width). The paper's qualitative statements of Sec. VII are claims
+//! too, each with the numbers behind it.
+
+use super::{fx, Claim, FigureOutput};
+use rayon::prelude::*;
+use std::f64::consts::PI;
+use vesicle_ks::analysis::distribution::{self, Distribution};
+use vesicle_ks::analysis::ensemble::{self, EnsembleConfig, InitialDistribution};
+use vesicle_ks::analysis::fokker_planck::{FokkerPlanck, FpState};
+use vesicle_ks::integrate::rk4::Rk4;
+use vesicle_ks::integrate::sde::{AdditiveNoise, SdeMethod};
+use vesicle_ks::integrate::Integrator;
+use vesicle_ks::model::{FixedShape, PaperFitV09, ShearProtocol, Viscosities};
+use vesicle_plot::{Figure, Panel, Series};
+
+/// A failure of one of the solvers, as a message naming the point.
+type Fallible<T> = Result<T, String>;
+
+#[derive(Clone, Copy, PartialEq)]
+enum Kind {
+    Rigid,
+    Jeffery,
+}
+
+fn model(kind: Kind, shear: ShearProtocol) -> FixedShape {
+    match kind {
+        Kind::Rigid => FixedShape::rigid(
+            &PaperFitV09,
+            Viscosities {
+                eta_in: 1.0,
+                eta_mb: 0.0,
+            },
+            shear,
+        ),
+        Kind::Jeffery => FixedShape::jeffery(&PaperFitV09, shear),
+    }
+}
+
+/// `gamma_0 = 1` oscillatory shear at `f`, or steady shear `gamma = 1` when `f = 0`.
+fn shear(f: f64) -> ShearProtocol {
+    if f > 0.0 {
+        ShearProtocol::oscillatory(1.0, f)
+    } else {
+        ShearProtocol::steady(1.0)
+    }
+}
+
+/// The periodic state at `t = n/f` (the stationary state for steady shear), with the number
+/// of Fourier modes chosen and checked by [`FokkerPlanck::with_converged_modes`] (change of
+/// the density below `1e-8` when the modes are doubled, at most 3000 periods).
+fn periodic(kind: Kind, peclet: f64, f: f64) -> Fallible<(FokkerPlanck, FpState)> {
+    let (fp, state, _, _) = FokkerPlanck::with_converged_modes(
+        &model(kind, shear(f)),
+        1.0 / peclet,
+        peclet,
+        1e-8,
+        3000,
+    )
+    .map_err(|e| format!("Fokker-Planck at chi = {peclet}, f = {f}: {e}"))?;
+    Ok((fp, state))
+}
+
+/// The periodic distribution at `t = n/f` and at `t = (n + 1/2)/f`.
+fn both_phases(kind: Kind, peclet: f64, f: f64) -> Fallible<[Distribution; 2]> {
+    let (fp, s) = periodic(kind, peclet, f)?;
+    let mut half = s.clone();
+    fp.advance(&mut half, &[0.5 / f], |_, _| {})
+        .map_err(|e| format!("Fokker-Planck at chi = {peclet}, f = {f}: {e}"))?;
+    Ok([
+        distribution::from_fourier(&s, 200),
+        distribution::from_fourier(&half, 200),
+    ])
+}
+
+fn curve(d: &Distribution) -> (Vec<f64>, Vec<f64>) {
+    (
+        d.histogram.theta_over_pi.clone(),
+        d.histogram.density.clone(),
+    )
+}
+
+/// Deterministic theta(t) over two periods from ten starts, RK4 at `dt = 1e-3`.
+fn deterministic_panel(kind: Kind, f: f64) -> Fallible<Panel> {
+    let m = model(kind, ShearProtocol::oscillatory(1.0, f));
+    let times: Vec<f64> = (1..=400).map(|i| i as f64 * 2.0 / f / 400.0).collect();
+    let mut panel = Panel::new(format!("(a) no noise, f = {f}"), "t f", "θ/π");
+    for (i, start) in [
+        -0.45, -0.35, -0.25, -0.15, -0.05, 0.05, 0.15, 0.25, 0.35, 0.45,
+    ]
+    .iter()
+    .enumerate()
+    {
+        let sol = Rk4::new(1e-3)
+            .integrate(&m, 0.0, [start * PI], &times)
+            .map_err(|e| e.to_string())?;
+        let mut x = vec![0.0];
+        let mut y = vec![*start];
+        x.extend(times.iter().map(|t| t * f));
+        y.extend(sol.y.iter().map(|s| s[0] / PI));
+        panel = panel.with(Series::line("", x, y).color(i % 8));
+    }
+    Ok(panel)
+}
+
+/// The deterministic map from `t = (n + 1/2)/f` to `t = (n + 1)/f` of the rigid vesicle,
+/// applied to the angles `lo..hi` (in units of pi): the range of the images (theta/pi).
+fn half_period_image(f: f64, lo: f64, hi: f64) -> Fallible<(f64, f64)> {
+    let m = model(Kind::Rigid, ShearProtocol::oscillatory(1.0, f));
+    let (t0, t1) = (0.5 / f, 1.0 / f);
+    let mut range = (f64::INFINITY, f64::NEG_INFINITY);
+    for i in 0..=200 {
+        let start = lo + (hi - lo) * i as f64 / 200.0;
+        let sol = Rk4::new(1e-3)
+            .integrate(&m, t0, [start * PI], &[t1])
+            .map_err(|e| e.to_string())?;
+        let end = sol.y[0][0] / PI;
+        range = (range.0.min(end), range.1.max(end));
+    }
+    Ok(range)
+}
+
+/// The periodic state over half a period: its distributions at t = (n + j/8)/f, j = 0..4.
+fn evolution(kind: Kind, peclet: f64, f: f64) -> Fallible<Vec<Distribution>> {
+    let (fp, mut state) = periodic(kind, peclet, f)?;
+    let stops: Vec<f64> = (1..=4).map(|j| j as f64 / 8.0 / f).collect();
+    let mut states = vec![state.clone()];
+    fp.advance(&mut state, &stops, |_, s| states.push(s.clone()))
+        .map_err(|e| e.to_string())?;
+    Ok(states
+        .iter()
+        .map(|s| distribution::from_fourier(s, 200))
+        .collect())
+}
+
+/// The panel of [`evolution`]'s distributions.
+fn evolution_panel(dists: &[Distribution], peclet: f64, f: f64, title: &str) -> Panel {
+    let mut panel =
+        Panel::new(format!("{title} χ = {peclet}, f = {f}"), "θ/π", "P(θ/π)").x_range(-0.5, 0.5);
+    for (j, d) in dists.iter().enumerate() {
+        let (x, y) = curve(d);
+        panel = panel.with(Series::line(format!("t f = n + {j}/8"), x, y).color(j));
+    }
+    panel
+}
+
+/// Ensemble of `trajectories` stochastic Heun paths (seed 2010, uniform start) at
+/// `t = (periods + phase)/f` for each phase; histograms of 50 bins.
+#[allow(clippy::too_many_arguments)]
+fn ensemble_at(
+    kind: Kind,
+    peclet: f64,
+    f: f64,
+    trajectories: usize,
+    periods: u64,
+    dt: f64,
+    phases: &[f64],
+    tick: &(dyn Fn() + Sync),
+) -> Fallible<Vec<Distribution>> {
+    let problem = AdditiveNoise {
+        model: model(kind, ShearProtocol::oscillatory(1.0, f)),
+        diffusion: 1.0 / peclet,
+    };
+    let config = EnsembleConfig {
+        trajectories,
+        seed: 2010,
+        initial: InitialDistribution::Uniform,
+        method: SdeMethod::Heun,
+        dt,
+    };
+    let stops: Vec<f64> = phases.iter().map(|p| (periods as f64 + p) / f).collect();
+    let ens = ensemble::run(&problem, &config, &stops, &|_| tick())
+        .map_err(|e| format!("ensemble at chi = {peclet}, f = {f}: {e}"))?;
+    Ok(ens
+        .theta
+        .iter()
+        .map(|th| distribution::from_samples(th, 50))
+        .collect())
+}
+
+/// The Péclet numbers of the width panels: 10^(-0.5) to 10^top in quarter decades.
+fn peclet_grid(quick: bool) -> Vec<f64> {
+    let top = if quick { 3.0 } else { 4.0 };
+    (0..)
+        .map(|i| 10f64.powf(-0.5 + 0.25 * i as f64))
+        .take_while(|c| c.log10() <= top + 1e-9)
+        .collect()
+}
+
+/// Periodic widths at `t = n/f` over the Péclet grid, one curve per frequency (`f = 0`:
+/// steady shear), on both cores.
+fn widths(
+    kind: Kind,
+    freqs: &[f64],
+    chis: &[f64],
+    tick: &(dyn Fn() + Sync),
+) -> Fallible<Vec<Vec<f64>>> {
+    freqs
+        .iter()
+        .map(|&f| {
+            chis.par_iter()
+                .map(|&chi| {
+                    let r = periodic(kind, chi, f)
+                        .map(|(_, s)| distribution::from_fourier(&s, 100).width);
+                    tick();
+                    r
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// One ensemble check: the Fokker–Planck width within three standard errors of the
+/// ensemble's (the ensemble's error is statistical; the FP solution is converged to 1e-8 and
+/// the SDE's weak error at these steps is below 1e-3 of the width, tested in tests/noise.rs).
+fn check_claim(label: &str, fp: &Distribution, ens: &Distribution, n: usize, dt: f64) -> Claim {
+    let dev = (ens.width - fp.width) / ens.width_error;
+    Claim::new(
+        &format!("Sec. VII (ours): ensemble of stochastic Heun paths vs Fokker-Planck, {label}"),
+        "widths from Monte Carlo (stochastic RK2, dt <= 5e-5)",
+        format!(
+            "FP {:.4}, ensemble {:.4} ± {:.4} ({dev:+.1} σ)",
+            fp.width, ens.width, ens.width_error
+        ),
+        &format!("{label}, {n} paths, dt = {dt}"),
+        dev.abs() < 3.0,
+        "agree = within 3 standard errors of the ensemble width",
+    )
+}
+
+fn increasing(x: &[f64]) -> bool {
+    x.windows(2).all(|w| w[1] > w[0])
+}
+
+fn decreasing(x: &[f64]) -> bool {
+    x.windows(2).all(|w| w[1] < w[0])
+}
+
+/// Fig. 12: the rigid KS vesicle.
+pub(super) fn fig12(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOutput> {
+    let n_ens = if quick { 4000 } else { 20000 };
+    let mut claims = Vec::new();
+    let a = deterministic_panel(Kind::Rigid, 0.1)?;
+    let evo = evolution(Kind::Rigid, 100.0, 0.1)?;
+    let mut b = evolution_panel(&evo, 100.0, 0.1, "(b)");
+    tick();
+
+    // (c): distributions at t = n/f for several chi; FP lines, one ensemble
+    let mut c = Panel::new("(c) t = n/f, f = 0.1", "θ/π", "P(θ/π)").x_range(-0.5, 0.5);
+    let chis_c = [1.0, 10.0, 100.0, 1000.0];
+    let dists: Vec<[Distribution; 2]> = chis_c
+        .par_iter()
+        .map(|&chi| both_phases(Kind::Rigid, chi, 0.1))
+        .collect::<Fallible<_>>()?;
+    for (i, (chi, d)) in chis_c.iter().zip(&dists).enumerate() {
+        let (x, y) = curve(&d[0]);
+        c = c.with(Series::line(format!("χ = {chi}"), x, y).color(i));
+    }
+    tick();
+    let uniform = 0.5 / 3f64.sqrt();
+    claims.push(Claim::new(
+        "Sec. VII: at chi <~ 1 the distribution is uniform (width 1/(2 sqrt 3) = 0.289)",
+        "uniform, 0.29",
+        format!("width {:.4}", dists[0][0].width),
+        "rigid KS, eta_in = 1, chi = 1, f = 0.1, t = n/f",
+        (dists[0][0].width - uniform).abs() < 0.01,
+        "Fokker-Planck; agree = within 0.01 (a symbol of Fig. 12d) of the uniform width",
+    ));
+    let theta0 = 0.5 * (1.0 / 1.70f64).acos() / PI;
+    let (p0, p1) = (dists[2][0].theta_max_over_pi, dists[2][1].theta_max_over_pi);
+    claims.push(Claim::new(
+        "Sec. VII: as chi grows a peak forms at theta ~ -theta_0 at t = n/f and at ~ +theta_0 at t = (n+1/2)/f (theta_0 = 0.15 pi)",
+        "-0.15, +0.15",
+        format!("{}, {}", fx(p0, 3), fx(p1, 3)),
+        "rigid KS, chi = 100, f = 0.1",
+        (p0 + theta0).abs() < 0.05 && (p1 - theta0).abs() < 0.05,
+        "position of the maximum of the Fokker-Planck density (theta/pi); agree = within 0.05 (a third of theta_0) of -+theta_0",
+    ));
+    let (lo, hi) = half_period_image(0.1, -0.8, 0.15)?;
+    claims.push(Claim::new(
+        "Sec. VII: without noise the angles -0.8 < theta/pi < 0.15 at t = (n+1/2)/f accumulate in -0.2 < theta/pi < 0.1 at t = (n+1)/f",
+        "(-0.2, 0.1)",
+        format!("({}, {})", fx(lo, 3), fx(hi, 3)),
+        "rigid KS, f = 0.1, no noise",
+        lo > -0.25 && hi < 0.15,
+        "image of 201 angles under the deterministic half-period map (RK4, dt = 1e-3); agree = within 0.05 (the paper's reading precision) of the printed interval",
+    ));
+
+    // ensemble checks of (b), (c) and (d); at chi = 100 over the half period of (b)
+    let mut ex = Vec::new();
+    let mut ey = Vec::new();
+    for (i, &chi) in [10.0, 100.0, 1000.0].iter().enumerate() {
+        let phases: &[f64] = if chi == 100.0 {
+            &[0.0, 0.125, 0.25, 0.375, 0.5]
+        } else {
+            &[0.0]
+        };
+        let ds = ensemble_at(Kind::Rigid, chi, 0.1, n_ens, 8, 2e-3, phases, tick)?;
+        for j in 1..ds.len() {
+            claims.push(check_claim(
+                &format!("rigid KS, chi = {chi}, f = 0.1, t = (n + {j}/8)/f (Fig. 12b)"),
+                &evo[j],
+                &ds[j],
+                n_ens,
+                2e-3,
+            ));
+            if j == 2 {
+                let (x, y) = curve(&ds[j]);
+                b = b.with(Series::points("ensemble t f = n + 2/8", x, y).color(j));
+            }
+        }
+        let d = &ds[0];
+        claims.push(check_claim(
+            &format!("rigid KS, chi = {chi}, f = 0.1, t = n/f"),
+            &dists[i + 1][0],
+            d,
+            n_ens,
+            2e-3,
+        ));
+        ex.push(chi);
+        ey.push(d.width);
+        if chi == 100.0 {
+            let (x, y) = curve(d);
+            c = c.with(Series::points("ensemble χ = 100", x, y).color(2));
+        }
+    }
+
+    // (d): width against chi
+    let freqs = [0.02, 0.05, 0.1, 0.2, 0.5];
+    let chis = peclet_grid(quick);
+    let w = widths(Kind::Rigid, &freqs, &chis, tick)?;
+    let mut d = Panel::new("(d) t = n/f", "χ", "width √⟨(Δθ/π)²⟩").y_range(0.0, 0.3);
+    d.log_x = true;
+    for (i, (f, w)) in freqs.iter().zip(&w).enumerate() {
+        d = d.with(Series::line(format!("f = {f}"), chis.clone(), w.clone()).color(i));
+    }
+    d = d.with(Series::points("ensemble f = 0.1", ex, ey).color(6));
+    let top: Vec<f64> = w.iter().map(|w| *w.last().unwrap_or(&f64::NAN)).collect();
+    let chi_top = *chis.last().unwrap_or(&f64::NAN);
+    claims.push(Claim::new(
+        "Sec. VII: at chi >> 1 the width of the rigid (TT) vesicle decreases with decreasing f",
+        "monotonic in f",
+        format!(
+            "widths {} at f = {:?}",
+            top.iter().map(|w| fx(*w, 4)).collect::<Vec<_>>().join(", "),
+            freqs
+        ),
+        &format!("rigid KS, chi = {chi_top:.0}, t = n/f"),
+        increasing(&top),
+        "Fokker-Planck widths at the largest chi of Fig. 12d",
+    ));
+
+    let fig = Figure::new(
+        "fig12",
+        "Fixed prolate shape (V* = 0.9, eta_in = 1, B = 1.70), oscillatory shear gamma_0 = 1, gamma_m = 0. (a) theta(t) without noise, f = 0.1; (b) distribution over half a period in the periodic state, chi = 100, f = 0.1 (points: ensemble at t f = n + 2/8); (c) distribution at t = n/f for several chi, f = 0.1 (lines: Fokker-Planck; points: ensemble of stochastic Heun paths); (d) width vs chi at t = n/f (lines: Fokker-Planck; points: ensemble).",
+        2,
+    )
+    .with(a)
+    .with(b)
+    .with(c)
+    .with(d);
+    Ok((fig, claims))
+}
+
+/// Fig. 13: Jeffery's solid ellipsoid.
+pub(super) fn fig13(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOutput> {
+    let n_ens = if quick { 4000 } else { 20000 };
+    let mut claims = Vec::new();
+    let a = evolution_panel(&evolution(Kind::Jeffery, 1000.0, 0.1)?, 1000.0, 0.1, "(a)");
+    tick();
+
+    // (b): t = n/f at chi = 1000 for several f, and the peak positions at both phases
+    let freqs_b = [0.05, 0.1, 0.2, 0.5];
+    let dists: Vec<[Distribution; 2]> = freqs_b
+        .par_iter()
+        .map(|&f| both_phases(Kind::Jeffery, 1000.0, f))
+        .collect::<Fallible<_>>()?;
+    let mut b = Panel::new("(b) t = n/f, χ = 1000", "θ/π", "P(θ/π)").x_range(-0.5, 0.5);
+    for (i, (f, d)) in freqs_b.iter().zip(&dists).enumerate() {
+        let (x, y) = curve(&d[0]);
+        b = b.with(Series::line(format!("f = {f}"), x, y).color(i));
+    }
+    tick();
+    let at_n: Vec<f64> = dists.iter().map(|d| d[0].theta_max_over_pi).collect();
+    let at_half: Vec<f64> = dists.iter().map(|d| d[1].theta_max_over_pi).collect();
+    let list = |v: &[f64]| v.iter().map(|x| fx(*x, 3)).collect::<Vec<_>>().join(", ");
+    claims.push(Claim::new(
+        "Sec. VII: for the solid ellipsoid the peak moves to negative (positive) theta at t = n/f (t = (n+1/2)/f) with increasing f",
+        "monotonic in f, negative / positive",
+        format!("theta_max/pi at n/f: {}; at (n+1/2)/f: {}", list(&at_n), list(&at_half)),
+        "Jeffery (B = 0.588), chi = 1000, f = 0.05, 0.1, 0.2, 0.5",
+        at_n[1..].iter().all(|x| *x < 0.0)
+            && at_half[1..].iter().all(|x| *x > 0.0)
+            && increasing(&at_half)
+            && decreasing(&at_n),
+        "maxima of the Fokker-Planck densities; agree = moving monotonically with f, to the stated side for f >= 0.1 (at f = 0.05 the peak is still at ~0)",
+    ));
+
+    // the sharpest peak over f at large chi, and the approach to uniform at small f
+    let freqs_scan = [
+        0.001, 0.003, 0.01, 0.02, 0.03, 0.05, 0.07, 0.1, 0.14, 0.2, 0.3, 0.5,
+    ];
+    let (i01, last) = (7, freqs_scan.len() - 1);
+    let scan: Vec<f64> = freqs_scan
+        .par_iter()
+        .map(|&f| {
+            periodic(Kind::Jeffery, 1000.0, f)
+                .map(|(_, s)| distribution::from_fourier(&s, 100).width)
+        })
+        .collect::<Fallible<_>>()?;
+    tick();
+    // the stationary state of steady shear at the same chi (its width here, its peak below)
+    let (_, stationary) = periodic(Kind::Jeffery, 1000.0, 0.0)?;
+    let steady_1000 = distribution::from_fourier(&stationary, 100).width;
+    let best = scan
+        .iter()
+        .enumerate()
+        .min_by(|x, y| x.1.total_cmp(y.1))
+        .map_or(f64::NAN, |(i, _)| freqs_scan[i]);
+    claims.push(Claim::new(
+        "Sec. VII: the sharpest peak of the solid ellipsoid is at f ~ 0.1 for large chi (non-monotonic, unlike the TT vesicle)",
+        "f ~ 0.1",
+        format!("narrowest at f = {best}; widths {} at f = {:?}", list(&scan), freqs_scan),
+        "Jeffery, chi = 1000, t = n/f",
+        (0.07..=0.14).contains(&best) && scan[2] > scan[i01] && scan[last] > scan[i01],
+        "Fokker-Planck widths on a scan in f; agree = the minimum at a neighbour of 0.1 on the scan and wider on both sides",
+    ));
+    claims.push(Claim::new(
+        "Sec. VII: at f << 0.1 the solid ellipsoid's distribution approaches the uniform one",
+        "-> 0.289",
+        format!(
+            "widths {} at f = 0.001, 0.003, 0.01, 0.02, 0.03, 0.05; steady-flow width at the same chi {}",
+            list(&scan[..6]),
+            fx(steady_1000, 4)
+        ),
+        "Jeffery, chi = 1000, t = n/f",
+        decreasing(&scan[..6])
+            && scan[0] > 0.9 * 0.5 / 3f64.sqrt(),
+        "Fokker-Planck widths; agree = growing as f decreases, above 90% of the uniform width at f = 0.001. Ours levels off near the steady-flow width at the same chi (the quasi-static limit: for f -> 0 the state at t = n/f is the one the slowly varying shear has built), so the uniform limit is not reached at this chi",
+    ));
+
+    // ensemble check at chi = 1000 (the regime of (a) and (b)): a periodic state would need
+    // ~100 periods of paths to relax from the uniform start (diffusive time 1/(4D) = 25
+    // periods), so the check compares the same transient instead: uniform at t = 0, both
+    // methods to t = 20/f and 20.5/f
+    {
+        let (fp, _) = periodic(Kind::Jeffery, 1000.0, 0.1)?;
+        let stops = [200.0, 205.0];
+        let mut st = FpState::uniform(0.0, fp.modes);
+        let mut fds = Vec::new();
+        fp.advance(&mut st, &stops, |_, s| {
+            fds.push(distribution::from_fourier(s, 200))
+        })
+        .map_err(|e| e.to_string())?;
+        let n = n_ens / 2;
+        let ds = ensemble_at(Kind::Jeffery, 1000.0, 0.1, n, 20, 5e-3, &[0.0, 0.5], tick)?;
+        for (k, (d, fd)) in ds.iter().zip(&fds).enumerate() {
+            claims.push(check_claim(
+                &format!("Jeffery, chi = 1000, f = 0.1, transient from uniform to t = {}/f (Figs. 13a-b)", stops[k] / 10.0),
+                fd,
+                d,
+                n,
+                5e-3,
+            ));
+        }
+    }
+
+    // ensemble checks at both phases, and panel (d) (not in the paper)
+    let mut ex = Vec::new();
+    let mut ey = Vec::new();
+    let mut dpanel = Panel::new("(d) check: χ = 30, f = 0.1", "θ/π", "P(θ/π)").x_range(-0.5, 0.5);
+    for &chi in &[1.0, 10.0, 30.0] {
+        let ds = ensemble_at(Kind::Jeffery, chi, 0.1, n_ens, 20, 5e-3, &[0.0, 0.5], tick)?;
+        let fd = both_phases(Kind::Jeffery, chi, 0.1)?;
+        for (k, (d, fp)) in ds.iter().zip(&fd).enumerate() {
+            let phase = if k == 0 { "t = n/f" } else { "t = (n+1/2)/f" };
+            claims.push(check_claim(
+                &format!("Jeffery, chi = {chi}, f = 0.1, {phase}"),
+                fp,
+                d,
+                n_ens,
+                5e-3,
+            ));
+            if chi == 30.0 {
+                let (x, y) = curve(fp);
+                let (ex_, ey_) = curve(d);
+                dpanel = dpanel
+                    .with(Series::line(format!("FP {phase}"), x, y).color(k))
+                    .with(Series::points("ensemble", ex_, ey_).color(k));
+            }
+        }
+        ex.push(chi);
+        ey.push(ds[0].width);
+    }
+
+    // (c): width against chi, with the steady-flow points
+    let freqs = [0.05, 0.1, 0.2, 0.5, 0.0];
+    let chis = peclet_grid(quick);
+    let w = widths(Kind::Jeffery, &freqs, &chis, tick)?;
+    let mut c = Panel::new("(c) t = n/f", "χ", "width √⟨(Δθ/π)²⟩").y_range(0.0, 0.3);
+    c.log_x = true;
+    for (i, (f, w)) in freqs.iter().zip(&w).enumerate() {
+        c = c.with(if *f == 0.0 {
+            Series::points("steady flow", chis.clone(), w.clone()).color(i)
+        } else {
+            Series::line(format!("f = {f}"), chis.clone(), w.clone()).color(i)
+        });
+    }
+    c = c.with(Series::points("ensemble f = 0.1", ex, ey).color(6));
+    let steady = &w[4];
+    let peak = distribution::from_fourier(&stationary, 200).theta_max_over_pi;
+    claims.push(Claim::new(
+        "Sec. VII: in steady flow noise shifts the solid ellipsoid's peak slightly to positive theta, and the peak is lower (wider) at smaller chi",
+        "theta_max > 0 (small); width falls with chi",
+        format!(
+            "theta_max/pi = {} at chi = 1000; widths {} .. {} from chi = {:.2} to {:.0}",
+            fx(peak, 4),
+            fx(steady[0], 4),
+            fx(*steady.last().unwrap_or(&f64::NAN), 4),
+            chis[0],
+            chis.last().unwrap_or(&f64::NAN)
+        ),
+        "Jeffery, steady shear gamma = 1, chi = gamma/D",
+        peak > 0.0 && peak < 0.05 && decreasing(steady),
+        "stationary Fokker-Planck density; agree = 0 < theta_max/pi < 0.05 and the width decreasing in chi",
+    ));
+
+    let fig = Figure::new(
+        "fig13",
+        "Solid prolate ellipsoid (Jeffery, B = f0 f1 = 0.588, V* = 0.9), oscillatory shear gamma_0 = 1, gamma_m = 0. (a) distribution over half a period in the periodic state, chi = 1000, f = 0.1; (b) distribution at t = n/f, chi = 1000, f = 0.05, 0.1, 0.2, 0.5; (c) width vs chi at t = n/f (lines: Fokker-Planck; points: steady flow gamma = 1 with chi = gamma/D, and ensemble checks); (d) (not in the paper) ensemble vs Fokker-Planck at chi = 30, t = n/f and (n+1/2)/f.",
+        2,
+    )
+    .with(a)
+    .with(b)
+    .with(c)
+    .with(dpanel);
+    Ok((fig, claims))
+}

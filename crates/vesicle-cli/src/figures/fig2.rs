@@ -1,0 +1,495 @@
+//! Fig. 2c: the fixed-shape KS vesicle (gamma* << 1) at V* = 0.9: the TT angle and the
+//! angular velocities as functions of eta_in (analytic, [`steady::rigid_angular_velocities`]).
+
+use super::{fx, Claim, FigureOutput};
+use std::f64::consts::PI;
+use vesicle_ks::analysis::steady;
+use vesicle_ks::model::{
+    critical_viscosity, f0, f1, tank_treading_angle, tumbling_factor, PaperFitV09, ShapeFunctions,
+    Viscosities,
+};
+use vesicle_plot::{Figure, Panel, Series};
+
+pub(super) fn fig2c() -> FigureOutput {
+    let a0 = PaperFitV09.alpha_rest();
+    let etas: Vec<f64> = (0..=300).map(|k| 0.1 + 11.9 * k as f64 / 300.0).collect();
+    let b = |eta: f64| {
+        tumbling_factor(
+            &PaperFitV09,
+            Viscosities {
+                eta_in: eta,
+                eta_mb: 0.0,
+            },
+            a0,
+        )
+        .value
+    };
+    let theta: Vec<f64> = etas
+        .iter()
+        .map(|&e| tank_treading_angle(b(e)).map_or(f64::NAN, |t| t / PI))
+        .collect();
+    let mean: Vec<f64> = etas
+        .iter()
+        .map(|&e| -steady::rigid_angular_velocities(b(e)).0)
+        .collect();
+    let msq: Vec<f64> = etas
+        .iter()
+        .map(|&e| steady::rigid_angular_velocities(b(e)).1)
+        .collect();
+    let eta_c = critical_viscosity(&PaperFitV09, 0.0).unwrap_or(f64::NAN);
+    let fig = Figure::new("fig2c", "Fig. 2c: fixed-shape KS vesicle at V* = 0.9, eta_mb* = 0: TT angle theta_0/pi, mean angular velocity -<dtheta/dt>/gamma and theta-dot_m/gamma vs eta_in*", 1)
+        .with(
+            Panel::new("(c) V* = 0.9, γ* ≪ 1", "η_in*", "θ/π,  −⟨θ̇⟩/γ̇,  θ̇_m/γ̇")
+                .with(Series::line("θ/π (TT)", etas.clone(), theta))
+                .with(Series::line("−⟨θ̇⟩/γ̇", etas.clone(), mean))
+                .with(Series::dashed("θ̇_m/γ̇", etas, msq))
+                .y_range(0.0, 0.6),
+        );
+    let b1 = b(1.0);
+    let jeff = f0(a0).value * f1(a0).value;
+    let claims = vec![
+        Claim::new(
+            "Sec. III: TT-TB transition viscosity eta_c",
+            "5.3",
+            fx(eta_c, 3),
+            "V*=0.9, eta_mb=0, gamma->0",
+            (eta_c - 5.3).abs() < 0.05,
+            "bisection on B(alpha_0; eta) = 1",
+        ),
+        Claim::new(
+            "Sec. VII: B at eta_in = 1 and TT angle",
+            "B = 1.7, theta_0 = 0.15 pi",
+            format!(
+                "B = {}, theta_0 = {} pi",
+                fx(b1, 3),
+                fx(tank_treading_angle(b1).unwrap_or(f64::NAN) / PI, 4)
+            ),
+            "V*=0.9, eta=1",
+            (b1 - 1.7).abs() < 0.05,
+            "B(alpha_0) with alpha_0 the zero of S",
+        ),
+        Claim::new(
+            "Sec. VII: Jeffery B = f0 f1",
+            "0.59",
+            fx(jeff, 4),
+            "V*=0.9, eta->inf",
+            (jeff - 0.59).abs() < 0.005,
+            "f0 f1 at alpha_0",
+        ),
+    ];
+    (fig, claims)
+}
+
+/// Excess area `Delta_S = 4 pi ((1/V*)^(2/3) - 1)` (paper, Sec. I).
+fn excess_area(v_star: f64) -> f64 {
+    4.0 * PI * ((1.0 / v_star).powf(2.0 / 3.0) - 1.0)
+}
+
+/// The reduced shear rate of Lebedev's `S = (7 pi / 3 sqrt 3) gamma eta_0 R_V^3/(kappa Delta_S)`:
+/// in units of `tau = eta_0 R_S^3/kappa`, `gamma eta_0 R_V^3/kappa = gamma* V*`.
+fn shear_of_s(s: f64, v_star: f64) -> f64 {
+    s * 3.0 * 3f64.sqrt() * excess_area(v_star) / (7.0 * PI * v_star)
+}
+
+/// Lebedev's `Lambda = sqrt(3 Delta_S / 10 pi) (32 + 23 eta_in + 16 eta_mb)/24`.
+fn lambda(v_star: f64, v: Viscosities) -> f64 {
+    (3.0 * excess_area(v_star) / (10.0 * PI)).sqrt() * (32.0 + 23.0 * v.eta_in + 16.0 * v.eta_mb)
+        / 24.0
+}
+
+/// The Lebedev parameters of Fig. 2a.
+const S_GRID: [f64; 12] = [
+    0.1, 0.3, 0.5, 1.0, 1.5, 2.0, 3.0, 5.0, 7.0, 10.0, 14.0, 20.0,
+];
+
+/// Fig. 2a: steady-flow phase boundaries in the (S, Lambda) plane at V* = 0.85, 0.9, 0.95
+/// from the computed ellipsoid geometry; eta_in varied at eta_mb = 0 (upper lines) and eta_mb
+/// varied at eta_in = 1 (lower lines). Boundaries by bisection on the steady classification
+/// (bracket half-width 0.01 in the varied viscosity, i.e. < 0.005 in Lambda).
+pub(super) fn fig2a(tick: &(dyn Fn() + Sync)) -> FigureOutput {
+    use rayon::prelude::*;
+    use vesicle_ks::analysis::steady::boundaries_along;
+    use vesicle_ks::model::EllipsoidFamily;
+    let vstars = [0.85, 0.9, 0.95];
+    let mut panel = Panel::new("(a) steady flow", "S", "Λ");
+    panel.log_x = true;
+    let mut claims = Vec::new();
+    // Lambda of (TT end, TB start) at each S, per V*, for the two families
+    let mut at_s10: Vec<(f64, [f64; 2])> = Vec::new();
+    // (V*, Lambda_TT-end, Lambda_TB-start at the smallest S, Lambda at B(alpha_0) = 1, the
+    // classifier's unresolved band in Lambda there)
+    let mut low_s: Vec<(f64, f64, f64, f64, f64)> = Vec::new();
+    let mut onset: Vec<(f64, Option<(f64, f64)>)> = Vec::new();
+    for (k, &v) in vstars.iter().enumerate() {
+        let shape = match EllipsoidFamily::cached(v) {
+            Ok(s) => s,
+            Err(e) => {
+                claims.push(Claim::new(
+                    "Fig. 2a",
+                    "-",
+                    format!("geometry failed: {e}"),
+                    &format!("V* = {v}"),
+                    false,
+                    "",
+                ));
+                continue;
+            }
+        };
+        let interior = |x: f64| Viscosities {
+            eta_in: x,
+            eta_mb: 0.0,
+        };
+        let membrane = |x: f64| Viscosities {
+            eta_in: 1.0,
+            eta_mb: x,
+        };
+        for (family, range, fam) in [
+            (
+                "η_in",
+                (0.5, 40.0),
+                &interior as &(dyn Fn(f64) -> Viscosities + Sync),
+            ),
+            ("η_mb", (0.0, 40.0), &membrane),
+        ] {
+            let rows: Vec<Option<(f64, f64)>> = S_GRID
+                .par_iter()
+                .map(|&s| {
+                    let r = boundaries_along(&shape, shear_of_s(s, v), 0.01, range, fam)
+                        .ok()
+                        .map(|b| (lambda(v, fam(b.eta_tt_end)), lambda(v, fam(b.eta_tb_start))));
+                    tick();
+                    r
+                })
+                .collect();
+            let tt: Vec<f64> = rows.iter().map(|r| r.map_or(f64::NAN, |r| r.0)).collect();
+            let tb: Vec<f64> = rows.iter().map(|r| r.map_or(f64::NAN, |r| r.1)).collect();
+            if family == "η_in" {
+                at_s10.push((v, [tt[9], tb[9]]));
+                // the S -> 0 limit: B(alpha_0; eta_c) = 1
+                let eta_c = critical_viscosity(&shape, 0.0).unwrap_or(f64::NAN);
+                // The steady classifier cannot resolve the phase where B is within dB of 1: TT
+                // needs theta to settle to 1e-7 rad in its transient 200/gamma (rate
+                // gamma sqrt(B^2 - 1) ~ gamma sqrt(2(B - 1)), so B - 1 > (ln 1e7/200)^2/2 =
+                // 0.0032) and TB a pi-turn within its window 100/gamma (period
+                // 2 pi/(gamma sqrt(1 - B^2)), so 1 - B > (2 pi/100)^2/2 = 0.0020). Between, it
+                // reads SW. In Lambda the band is 0.0052/|dB/deta| dLambda/deta, plus the
+                // bisection brackets (0.01 in eta each side).
+                let a0 = shape.alpha_rest();
+                let h = 1e-4;
+                let db = (tumbling_factor(&shape, interior(eta_c + h), a0).value
+                    - tumbling_factor(&shape, interior(eta_c - h), a0).value)
+                    / (2.0 * h);
+                let dl = lambda(v, interior(1.0)) - lambda(v, interior(0.0));
+                let band = (0.0052 / db.abs() + 0.02) * dl;
+                low_s.push((v, tt[0], tb[0], lambda(v, interior(eta_c)), band));
+                // the first S of the grid with an SW window wider than twice that band
+                let first = (0..S_GRID.len()).find(|&i| tb[i] - tt[i] > 2.0 * band);
+                onset.push((
+                    v,
+                    first.map(|i| (if i > 0 { S_GRID[i - 1] } else { 0.0 }, S_GRID[i])),
+                ));
+            }
+            // one legend entry per V* (the caption says which line is which)
+            let l = if family == "η_in" {
+                format!("V* = {v}")
+            } else {
+                String::new()
+            };
+            panel = panel
+                .with(Series::dashed("", S_GRID.to_vec(), tt).color(k))
+                .with(Series::line(l, S_GRID.to_vec(), tb).color(k));
+        }
+    }
+    // claims
+    let fmt = |x: &[(f64, [f64; 2])]| {
+        x.iter()
+            .map(|(v, w)| format!("V* = {v}: {}..{}", fx(w[0], 2), fx(w[1], 2)))
+            .collect::<Vec<_>>()
+            .join("; ")
+    };
+    let mids: Vec<f64> = at_s10.iter().map(|(_, w)| 0.5 * (w[0] + w[1])).collect();
+    claims.push(Claim::new(
+        "Sec. III: in the generalized KS theory the SW phase shifts upwards (in Lambda) with decreasing V*",
+        "upwards with decreasing V*",
+        format!("SW window at S = 10: {}", fmt(&at_s10)),
+        "eta_mb = 0, eta_in varied",
+        mids.windows(2).all(|w| w[0] > w[1]),
+        "steady classification, bisection in eta_in; agree = the window's midpoint decreases from V* = 0.85 to 0.95",
+    ));
+    let dist = |w: &[f64; 2], lo: f64, hi: f64| (w[0] - lo).abs() + (w[1] - hi).abs();
+    let closer = at_s10
+        .iter()
+        .all(|(_, w)| dist(w, 1.5, 2.2) < dist(&[1.4, 1.5], 1.5, 2.2));
+    claims.push(Claim::new(
+        "Sec. III: the KS SW region is closer to the experiment (1.5 <= Lambda_SW <= 2.2) than the perturbation theory (1.4..1.5 at S = 10)",
+        "closer to 1.5..2.2",
+        format!("SW window at S = 10: {}", fmt(&at_s10)),
+        "eta_mb = 0, eta_in varied",
+        closer,
+        "agree = |lo - 1.5| + |hi - 2.2| below the perturbation theory's 0.8 at every V*",
+    ));
+    claims.push(Claim::new(
+        "Sec. III: at low shear (S < ~1) the vesicle keeps its prolate shape and the original KS theory holds: a direct TT-TB transition (no SW window)",
+        "no SW at S <~ 1",
+        low_s
+            .iter()
+            .map(|(v, tt, tb, c, band)| {
+                format!("V* = {v}: Lambda_TT-end {} Lambda_TB-start {} at S = 0.1 (unresolved band {}), B(alpha_0) = 1 at {}", fx(*tt, 3), fx(*tb, 3), fx(*band, 3), fx(*c, 3))
+            })
+            .collect::<Vec<_>>()
+            .join("; "),
+        "eta_mb = 0",
+        low_s
+            .iter()
+            .all(|(_, tt, tb, c, band)| tb - tt < *band && *tt <= *c && *c <= *tb),
+        "agree = the apparent SW window at S = 0.1 is narrower than the classifier's unresolved band around B = 1 (derived in the code from its transient and window: TT needs B - 1 > 0.0032, TB needs 1 - B > 0.0020, plus the bisection brackets) and contains the rigid-shape limit B(alpha_0) = 1",
+    ));
+    claims.push(Claim::new(
+        "Sec. III: at higher shear (gamma* >~ 1, S >~ 1) the SW phase appears between TT and TB",
+        "S >~ 1",
+        onset
+            .iter()
+            .map(|(v, o)| match o {
+                Some((a, b)) => format!("V* = {v}: onset between S = {a} and {b}"),
+                None => format!("V* = {v}: no SW window up to S = 20"),
+            })
+            .collect::<Vec<_>>()
+            .join("; "),
+        "eta_mb = 0, eta_in varied",
+        onset.iter().all(|(_, o)| o.is_some_and(|(a, b)| b > 1.0 && a < 5.0)),
+        "first S of the grid whose SW window exceeds twice the classifier's unresolved band; agree = the onset lies at S of order one (between 1 and 5). Lebedev's perturbation theory: S > sqrt 3",
+    ));
+    claims.push(Claim::new(
+        "Sec. III (Lebedev's perturbation theory, for comparison): TT-TB transition at Lambda = 2/sqrt 3 = 1.155 for S -> 0",
+        "1.155",
+        low_s
+            .iter()
+            .map(|(v, _, _, c, _)| format!("V* = {v}: {}", fx(*c, 3)))
+            .collect::<Vec<_>>()
+            .join("; "),
+        "eta_mb = 0, S -> 0 (B(alpha_0) = 1)",
+        low_s.iter().all(|(_, _, _, c, _)| (c - 2.0 / 3f64.sqrt()).abs() < 0.05),
+        "the KS limit is V*-dependent: for Delta_S -> 0 it tends to sqrt(3/10 pi)(23/24)/(0.8 C_KS) = 1.107 (B ~ 2 alpha_0 + 1/(2 alpha_0 (1 + 0.4 (eta - 1))), alpha_0 -> C_KS sqrt(Delta_S), C_KS of Fig. 2b), 4% below Lebedev's 2/sqrt 3, and at these V* the finite-Delta_S terms raise it to 1.6-2.1; agree = within 0.05",
+    ));
+    let fig = Figure::new(
+        "fig2a",
+        "Fig. 2a: steady-flow phase diagram in Lebedev's (S, Lambda) at V* = 0.85, 0.9, 0.95 (computed ellipsoid geometry). Dashed: end of TT; solid: start of TB (SW between). For each V*, the upper pair varies eta_in at eta_mb = 0, the lower pair eta_mb at eta_in = 1.",
+        1,
+    )
+    .with(panel.y_range(0.5, 2.6));
+    (fig, claims)
+}
+
+/// `C_KS`, the exact small-Delta_S limit of the KS tank-treading angle at eta_in = 1:
+/// `theta = pi/4 - C_KS sqrt(Delta_S) + O(Delta_S)`, `C_KS = sqrt(45/(128 pi)) = 0.33452`.
+///
+/// Derivation: at eta_in = 1, `B = f0 (f1 + 1/f1) = (1 + a^2)/(2a)` (a = alpha_0), so
+/// `cos 2 theta = 2a/(1 + a^2)` and `theta = pi/4 - a + O(a^3)`. The prolate rest shape near
+/// the sphere is `r = R(1 + (2 delta/3) P2(cos psi))` with `c/a = 1 + delta`, whose excess area
+/// is `Delta_S = (1/2) (l - 1)(l + 2) |u_20|^2 = 32 pi delta^2/45` (l = 2, `u_20 = (2 delta/3)
+/// sqrt(4 pi/5)`), and `alpha_0 = delta/2 + O(delta^2)`; hence `alpha_0 = sqrt(45 Delta_S/(128 pi))`.
+pub fn c_ks() -> f64 {
+    (45.0 / (128.0 * PI)).sqrt()
+}
+
+/// Fig. 2b: the KS tank-treading angle at eta_in = 1, eta_mb = 0 against V* (and Delta_S),
+/// with the leading-order line `pi/4 - C sqrt(Delta_S)` for the paper's C = 0.35 and the
+/// exact KS limit [`c_ks`].
+pub(super) fn fig2b() -> FigureOutput {
+    use vesicle_ks::model::geometry::{geometry_report, MAX_REDUCED_VOLUME, MIN_REDUCED_VOLUME};
+    let n = 40;
+    let vs: Vec<f64> = (0..=n)
+        .map(|i| {
+            MIN_REDUCED_VOLUME + (MAX_REDUCED_VOLUME - MIN_REDUCED_VOLUME) * i as f64 / n as f64
+        })
+        .collect();
+    let theta: Vec<Option<f64>> = vs
+        .iter()
+        .map(|&v| geometry_report(v, None).ok().map(|r| r.theta_tt_eta1 / PI))
+        .collect();
+    let ok: Vec<(f64, f64)> = vs
+        .iter()
+        .zip(&theta)
+        .filter_map(|(v, t)| t.map(|t| (*v, t)))
+        .collect();
+    let deltas: Vec<f64> = ok.iter().map(|(v, _)| excess_area(*v)).collect();
+    let th: Vec<f64> = ok.iter().map(|(_, t)| *t).collect();
+    let line = |c: f64| -> Vec<f64> { deltas.iter().map(|d| 0.25 - c * d.sqrt() / PI).collect() };
+    let pa = Panel::new("(b) KS TT angle, η_in* = 1", "V*", "θ/π")
+        .with(Series::line("KS theory", ok.iter().map(|p| p.0).collect(), th.clone()).color(1));
+    let pi = Panel::new("(b, inset) vs Δ_S", "Δ_S", "θ/π")
+        .with(Series::line("KS theory", deltas.clone(), th.clone()).color(1))
+        .with(Series::dashed("π/4 − 0.35 √Δ_S (paper)", deltas.clone(), line(0.35)).color(3))
+        .with(
+            Series::dashed(
+                "π/4 − C_KS √Δ_S (exact KS limit)",
+                deltas.clone(),
+                line(c_ks()),
+            )
+            .color(0),
+        );
+    // numerical check of C_KS: (pi/4 - theta)/sqrt(Delta) at the two V* nearest 1,
+    // extrapolated linearly in sqrt(Delta) (the next term is O(Delta))
+    let ratio = |v: f64| {
+        geometry_report(v, None)
+            .ok()
+            .map(|r| (0.25 * PI - r.theta_tt_eta1) / excess_area(v).sqrt())
+    };
+    let c_num = match (ratio(0.99), ratio(0.985)) {
+        (Some(r1), Some(r2)) => {
+            let (s1, s2) = (excess_area(0.99).sqrt(), excess_area(0.985).sqrt());
+            r1 - s1 * (r2 - r1) / (s2 - s1)
+        }
+        _ => f64::NAN,
+    };
+    let gradual = th.windows(2).all(|w| w[1] > w[0]) && th.iter().all(|t| *t > 0.0);
+    let claims = vec![
+        Claim::new(
+            "Sec. III: leading-order theta = pi/4 - C sqrt(Delta_S) with C ~ 0.35 (Seifert; Kantsler-Steinberg) against the KS theory",
+            "C ~ 0.35",
+            format!("exact KS limit C_KS = sqrt(45/128 pi) = {}; numerically {}", fx(c_ks(), 4), fx(c_num, 4)),
+            "eta_in = 1, eta_mb = 0, Delta_S -> 0",
+            (c_ks() - 0.35).abs() < 0.005,
+            "C_KS derived from alpha_0 ~ sqrt(45 Delta_S/128 pi) (see the figure's doc); the numerical value extrapolates (pi/4 - theta)/sqrt(Delta_S) from V* = 0.99 and 0.985 of the computed family; agree = within the printed precision (0.005). The KS curve lies 4% below the paper's C, which is a fit to perturbation theory and experiment, not the KS limit",
+        ),
+        Claim::new(
+            "Sec. III: the KS theory predicts a gradual decrease of theta with decreasing V* (no TB at eta_in = 1), unlike the perturbation theories",
+            "gradual, theta > 0",
+            format!(
+                "theta/pi from {} (V* = {}) to {} (V* = {})",
+                fx(th[0], 4),
+                fx(ok[0].0, 3),
+                fx(*th.last().unwrap_or(&f64::NAN), 4),
+                fx(ok.last().map_or(f64::NAN, |p| p.0), 3)
+            ),
+            "eta_in = 1, eta_mb = 0",
+            gradual && ok.len() == vs.len(),
+            "rest shape of the computed family at each V*; agree = monotone in V* and positive over the whole range",
+        ),
+    ];
+    let fig = Figure::new(
+        "fig2b",
+        "Fig. 2b: tank-treading angle of the KS theory (rest shape of the computed ellipsoid family, eta_in = 1, eta_mb = 0) vs V*, and vs Delta_S with the leading-order lines pi/4 - C sqrt(Delta_S) (C = 0.35 as printed; C_KS = 0.3345 the exact KS limit)",
+        2,
+    )
+    .with(pa)
+    .with(pi);
+    (fig, claims)
+}
+
+/// The paper's V* = 0.9 fit functions against the computed ellipsoid geometry (not a figure
+/// of the paper; the comparison issue 7 asks for): S(alpha), f2(alpha) and their differences.
+pub(super) fn fits() -> FigureOutput {
+    use vesicle_ks::model::EllipsoidFamily;
+    let fit = PaperFitV09;
+    let ours = match EllipsoidFamily::cached(0.9) {
+        Ok(s) => s,
+        Err(e) => {
+            return (
+                Figure::new("figfits", "V* = 0.9 fits vs geometry", 1),
+                vec![Claim::new(
+                    "fits",
+                    "-",
+                    format!("geometry failed: {e}"),
+                    "V* = 0.9",
+                    false,
+                    "",
+                )],
+            )
+        }
+    };
+    let top = ours.alpha_max().min(fit.alpha_max());
+    let n = 400;
+    let alphas: Vec<f64> = (1..n).map(|i| top * i as f64 / n as f64).collect();
+    let col = |g: &dyn Fn(f64) -> f64| alphas.iter().map(|&a| g(a)).collect::<Vec<f64>>();
+    let (s_o, s_f) = (
+        col(&|a| ours.restoring_force(a).value),
+        col(&|a| fit.restoring_force(a).value),
+    );
+    let (f_o, f_f) = (col(&|a| ours.f2(a).value), col(&|a| fit.f2(a).value));
+    let ds: Vec<f64> = s_o.iter().zip(&s_f).map(|(o, f)| f - o).collect();
+    let df: Vec<f64> = f_o.iter().zip(&f_f).map(|(o, f)| (f - o) / o).collect();
+    let s_scale = s_o.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let worst = |v: &[f64]| {
+        v.iter().enumerate().fold((0.0f64, 0.0), |(m, at), (i, x)| {
+            if x.abs() > m {
+                (x.abs(), alphas[i])
+            } else {
+                (m, at)
+            }
+        })
+    };
+    let (ds_max, ds_at) = worst(&ds);
+    // relative difference away from the zero of S (where it is 0/0)
+    let a0 = ours.alpha_rest();
+    let rel: Vec<f64> = alphas
+        .iter()
+        .zip(ds.iter().zip(&s_o))
+        .map(|(a, (d, o))| if (a - a0).abs() > 0.005 { d / o } else { 0.0 })
+        .collect();
+    let (rel_max, rel_at) = worst(&rel);
+    let (df_max, df_at) = worst(&df);
+    let pa = Panel::new("(a) S(α_D), V* = 0.9", "α_D", "S")
+        .with(Series::line("ellipsoid (computed)", alphas.clone(), s_o).color(0))
+        .with(Series::dashed("paper's fit", alphas.clone(), s_f).color(1))
+        .y_range(-40.0, 10.0);
+    let pb = Panel::new("(b) f2(α_D)", "α_D", "f2")
+        .with(Series::line("ellipsoid (computed)", alphas.clone(), f_o).color(0))
+        .with(Series::dashed("paper's fit", alphas.clone(), f_f).color(1));
+    let pc = Panel::new("(c) fit − computed", "α_D", "ΔS,  100 Δf2/f2")
+        .with(Series::line("ΔS", alphas.clone(), ds).color(0))
+        .with(Series::line("100 Δf2/f2", alphas, df.iter().map(|x| 100.0 * x).collect()).color(2))
+        .y_range(-3.0, 3.0);
+    let claims = vec![
+        Claim::new(
+            "Sec. II: alpha_max of the V* = 0.9 family",
+            "0.356",
+            fx(ours.alpha_max(), 6),
+            "V* = 0.9",
+            (ours.alpha_max() - 0.356).abs() < 5e-4,
+            "fold of the computed ellipsoid family; agree = within the printed precision",
+        ),
+        Claim::new(
+            "MODEL.md: rest shape alpha_0 (zero of the fit S)",
+            "0.32483",
+            fx(ours.alpha_rest(), 5),
+            "V* = 0.9",
+            (ours.alpha_rest() - 0.32483).abs() < 1e-5,
+            "prolate spheroid of the computed family",
+        ),
+        Claim::new(
+            "Sec. II: the fit S(alpha) approximates -(1/kappa) dF/d alpha",
+            "approximation",
+            format!(
+                "max |S_fit - S| = {} at alpha = {} ({}% of max |S| on the range); max relative {}% at alpha = {} (|alpha - alpha_0| > 0.005)",
+                fx(ds_max, 3),
+                fx(ds_at, 4),
+                fx(100.0 * ds_max / s_scale, 1),
+                fx(100.0 * rel_max, 1),
+                fx(rel_at, 4)
+            ),
+            "V* = 0.9, 0 < alpha < min(alpha_max)",
+            ds_max < 0.1 * s_scale,
+            "computed family (spectral quadrature, Chebyshev tables); agree = within 10% of the scale of S (the paper calls its fits approximations; the largest absolute differences are next to the fold, the largest relative ones near the zero of S, where S is small)",
+        ),
+        Claim::new(
+            "Sec. II: the fit f2(alpha) approximates 0.5 g (alpha_1^2 + alpha_2^2)",
+            "approximation",
+            format!("max |f2_fit/f2 - 1| = {}% at alpha = {}", fx(100.0 * df_max, 2), fx(df_at, 4)),
+            "V* = 0.9",
+            df_max < 0.01,
+            "Carlson R_D along the computed family; agree = within 1%",
+        ),
+    ];
+    (
+        Figure::new(
+            "figfits",
+            "The paper's V* = 0.9 fit functions (dashed) against the ellipsoid geometry computed from first principles (solid), and their differences",
+            3,
+        )
+        .with(pa)
+        .with(pb)
+        .with(pc),
+        claims,
+    )
+}

@@ -1,0 +1,216 @@
+//! Fig. 5: the TT phase at zero mean shear. (a) the stroboscopic map with its nodes and
+//! saddles; (b), (c) alpha(t) and theta(t) on the limit cycles; (d), (e) the two limit
+//! cycles at f = 0.25 for three parameter sets.
+
+use super::{fx, model, trace, Claim, FigureOutput};
+use std::f64::consts::PI;
+use vesicle_ks::analysis::attractors::{find_attractors, initial_angles, AttractorOptions};
+use vesicle_ks::analysis::default_method;
+use vesicle_ks::analysis::fixed_points::{find_fixed_points, SearchOptions};
+use vesicle_ks::analysis::fold::alpha_bounds;
+use vesicle_ks::analysis::steady;
+use vesicle_ks::analysis::strobe::{reduce_theta_over_pi, StroboscopicMap};
+use vesicle_ks::model::{PaperFitV09, Viscosities};
+use vesicle_plot::{Figure, Panel, Series};
+
+pub(super) fn fig5a() -> FigureOutput {
+    let f = 0.25;
+    let m = model(1.0, 0.0, 1.0, f);
+    let method = default_method();
+    let map = StroboscopicMap::new(&m, &method, 1.0 / f);
+    let mut panel = Panel::new(
+        "(a) (γ̇_0*, η_in*) = (1, 1), f_γ* = 0.25, t = n/f_γ",
+        "θ/π",
+        "α_D",
+    )
+    .x_range(-0.5, 0.5);
+    let starts = [
+        (0.05, -0.45),
+        (0.05, -0.1),
+        (0.05, 0.2),
+        (0.05, 0.45),
+        (0.35, -0.4),
+        (0.35, -0.05),
+        (0.35, 0.25),
+        (0.2, 0.0),
+    ];
+    for (k, &(a, t)) in starts.iter().enumerate() {
+        if let Ok(ys) = map.iterate([a, t * PI], 80) {
+            let x: Vec<f64> = ys.iter().map(|y| reduce_theta_over_pi(y[1])).collect();
+            let y: Vec<f64> = ys.iter().map(|y| y[0]).collect();
+            panel = panel
+                .with(Series::points(if k == 0 { "strobe samples" } else { "" }, x, y).color(7));
+        }
+    }
+    let fps = find_fixed_points(&map, 0.325, alpha_bounds(), &SearchOptions::default());
+    let (st, un): (Vec<_>, Vec<_>) = fps.iter().partition(|p| p.stable);
+    panel = panel
+        .with(
+            Series::points(
+                "stable fixed points",
+                st.iter().map(|p| p.theta_over_pi).collect(),
+                st.iter().map(|p| p.alpha).collect(),
+            )
+            .color(1),
+        )
+        .with(
+            Series::points(
+                "saddles",
+                un.iter().map(|p| p.theta_over_pi).collect(),
+                un.iter().map(|p| p.alpha).collect(),
+            )
+            .color(0),
+        );
+    let saddles: Vec<f64> = un.iter().map(|p| p.theta_over_pi).collect();
+    let agree = saddles.len() == 2
+        && (saddles[0] + 0.18).abs() < 0.005
+        && (saddles[1] - 0.38).abs() < 0.005;
+    let claims = vec![Claim::new(
+        "Sec. IV / Fig. 5a: saddle points of the stroboscopic map",
+        "theta/pi = -0.18 and 0.38",
+        format!(
+            "{:?}",
+            saddles.iter().map(|s| fx(*s, 4)).collect::<Vec<_>>()
+        ),
+        "gamma_0 = 1, eta = 1, f = 0.25 (f not printed; 0.25 as in Figs. 5d-e)",
+        agree,
+        format!(
+            "Newton on P(y) - y with variational Jacobian; multipliers {:?}",
+            un.iter()
+                .map(|p| fx(p.multipliers[0], 3))
+                .collect::<Vec<_>>()
+        ),
+    )];
+    (
+        Figure::new(
+            "fig5a",
+            "Fig. 5a: stroboscopic map at (gamma_0, eta) = (1, 1), f = 0.25",
+            1,
+        )
+        .with(panel),
+        claims,
+    )
+}
+
+pub(super) fn fig5bc() -> FigureOutput {
+    let mut pa = Panel::new(
+        "(b) α_D on the limit cycles, (γ̇_0*, η_in*) = (1, 1)",
+        "t f_γ",
+        "α_D",
+    );
+    let mut pt = Panel::new("(c) θ on the limit cycles", "t f_γ", "θ/π");
+    let cases = [
+        (0.25, -0.05, "f_γ* = 0.25, around 0"),
+        (0.25, -0.4, "f_γ* = 0.25, around −π/2"),
+        (0.05, 0.0, "f_γ* = 0.05"),
+        (0.01, 0.0, "f_γ* = 0.01"),
+    ];
+    let mut max01 = f64::NAN;
+    for (k, &(f, th, label)) in cases.iter().enumerate() {
+        if let Some(c) = trace(&model(1.0, 0.0, 1.0, f), [0.325, th * PI], 2, 400) {
+            if f == 0.01 {
+                max01 = c.theta.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+            }
+            pa = pa.with(Series::line(label, c.tf.clone(), c.alpha).color(k));
+            pt = pt.with(Series::line(label, c.tf, c.theta).color(k));
+        }
+    }
+    let ss = steady::classify(
+        &PaperFitV09,
+        Viscosities {
+            eta_in: 1.0,
+            eta_mb: 0.0,
+        },
+        1.0,
+    )
+    .ok()
+    .and_then(|s| s.theta_ss)
+    .unwrap_or(f64::NAN)
+        / PI;
+    let claims = vec![Claim::new(
+        "Sec. IV: at low f theta oscillates between +-theta_0 (steady TT angle)",
+        "max theta = theta_0",
+        format!(
+            "max theta/pi = {} at f = 0.01; steady theta_0/pi = {} at gamma = 1",
+            fx(max01, 4),
+            fx(ss, 4)
+        ),
+        "gamma_0 = 1, eta = 1",
+        (max01 - ss).abs() < 0.01,
+        "limit cycle from (0.325, 0); steady TT fixed point by Newton",
+    )];
+    (
+        Figure::new(
+            "fig5bc",
+            "Fig. 5b-c: alpha(t) and theta(t) on the limit cycles at (1, 1)",
+            2,
+        )
+        .with(pa)
+        .with(pt),
+        claims,
+    )
+}
+
+pub(super) fn fig5de() -> FigureOutput {
+    let f = 0.25;
+    let method = default_method();
+    let mut pd = Panel::new("(d) cycles around θ = 0, f_γ* = 0.25", "θ/π", "α_D");
+    let mut pe = Panel::new("(e) cycles around θ = −π/2, f_γ* = 0.25", "θ/π", "α_D");
+    let mut counts = Vec::new();
+    let mut fixed = Vec::new();
+    for (k, &(g0, eta)) in [(3.0, 1.0), (6.0, 10.0), (8.0, 1.0)].iter().enumerate() {
+        let m = model(eta, 0.0, g0, f);
+        let map = StroboscopicMap::new(&m, &method, 1.0 / f);
+        let init: Vec<(f64, [f64; 2])> = initial_angles(16)
+            .into_iter()
+            .map(|x| (x, [0.325, x * PI]))
+            .collect();
+        let t = find_attractors(&map, &m.shear, &init, &AttractorOptions::default(), &|| {});
+        counts.push(format!("({g0},{eta}): {}", t.attractors.len()));
+        // evidence: every period-1 fixed point (stable or not) with its leading multiplier
+        let fps = find_fixed_points(&map, 0.325, alpha_bounds(), &SearchOptions::default());
+        fixed.push(format!(
+            "({g0},{eta}): {}",
+            fps.iter()
+                .map(|p| format!(
+                    "theta/pi {} |lambda| {}",
+                    fx(p.theta_over_pi, 3),
+                    fx(p.moduli()[0], 4)
+                ))
+                .collect::<Vec<_>>()
+                .join("; ")
+        ));
+        for a in &t.attractors {
+            let y0 = [a.alpha, a.theta_over_pi * PI];
+            if let Ok(d) = map.dense(y0, a.period, 400) {
+                let x: Vec<f64> = d.y.iter().map(|y| y[1] / PI).collect();
+                let y: Vec<f64> = d.y.iter().map(|y| y[0]).collect();
+                let label = format!("({g0}, {eta})");
+                let centre = 0.5 * (a.theta_over_pi_range[0] + a.theta_over_pi_range[1]);
+                if reduce_theta_over_pi(centre * PI).abs() > 0.25 {
+                    pe = pe.with(Series::line(label, x, y).color(k));
+                } else {
+                    pd = pd.with(Series::line(label, x, y).color(k));
+                }
+            }
+        }
+    }
+    let claims = vec![Claim::new(
+        "Fig. 5d-e: two limit cycles coexist at f = 0.25 for (gamma_0, eta) = (3,1), (6,10), (8,1)",
+        "2, 2, 2",
+        counts.join(", "),
+        "f = 0.25, 16 initial angles at alpha = 0.325",
+        counts.iter().all(|c| c.ends_with(": 2")),
+        format!("attractor search; the period-1 fixed points by multi-start Newton: {}. In this model the second cycle (around -pi/2) of (3,1) and (8,1) appears only above f = 0.25 (the saddle-node of Fig. 3b's construction, `vesicle fold --eta 1 --amplitude 3`: f = 0.364; amplitude 8: 0.980); at (6,10) the second fixed point is marginally unstable (|lambda| ~ 1: the dynamics at eta = 10 is nearly time-reversible)", fixed.join(" / ")),
+    )];
+    (
+        Figure::new(
+            "fig5de",
+            "Fig. 5d-e: trajectories of the limit cycles at f = 0.25",
+            2,
+        )
+        .with(pd)
+        .with(pe),
+        claims,
+    )
+}

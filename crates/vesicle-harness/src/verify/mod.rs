@@ -1,0 +1,245 @@
+//! `vesicle verify`: every golden scene with every integrator, compared with the golden data.
+//!
+//! Budget of a row = the golden data's own error budget + the integrator's error implied by
+//! its settings. The golden part is the accumulated tolerance of the two reference solves
+//! (`agreement.bound`, which their measured agreement had to meet): the measured agreement
+//! itself is no bound on the stored solver's error (both references can err the same way; on
+//! the rigid scene SciPy's DOP853 is 7.9e-11 off the exact return while the two agree to
+//! 5.3e-11). The integrator part is:
+//! * adaptive methods: the accumulated local tolerance `steps (rtol |y|_max + atol)`
+//!   ([`vesicle_ks::integrate::Stats::accumulated_tolerance`]);
+//! * RK4: twice its Richardson estimate `16/15 max |y(dt) - y(dt/2)|` (order 4), the factor 2
+//!   covering the pre-asymptotic regime, plus 1e-12 of round-off.
+//!
+//! A row passes when both max errors are within the budget. On a hard case (`hard-*`) a
+//! clear integrator error (domain exit, step-size underflow, step bound) is an accepted
+//! outcome; on any other scene it is a failure.
+
+pub mod golden;
+
+use golden::{Golden, GoldenError};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::path::Path;
+use vesicle_ks::integrate::diffsol::{Diffsol, Scheme};
+use vesicle_ks::integrate::rk4::Rk4;
+use vesicle_ks::integrate::{Explicit, Method, Pair};
+use vesicle_ks::scene::{Scene, SceneFile, Trajectory};
+
+/// The integrators and settings `vesicle verify` checks: the paper's RK4 and every adaptive
+/// method at rtol 1e-8, atol 1e-10.
+pub fn verify_methods() -> Vec<Method> {
+    let mut m = vec![Method::Rk4(Rk4::new(5e-4))];
+    m.extend(Scheme::ALL.map(|s| Method::Adaptive(Diffsol::new(s, 1e-8, 1e-10))));
+    m.extend(Pair::ALL.map(|p| Method::Explicit(Explicit::new(p, 1e-8, 1e-10))));
+    m
+}
+
+/// Outcome of one row.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Outcome {
+    /// Within budget.
+    Pass,
+    /// Outside budget.
+    Fail,
+    /// A clear integrator error on a hard case: accepted.
+    ClearError,
+    /// An integrator error on an ordinary scene: a failure.
+    Error,
+}
+
+impl Outcome {
+    /// Whether the row counts as passed.
+    pub fn ok(&self) -> bool {
+        matches!(self, Outcome::Pass | Outcome::ClearError)
+    }
+}
+
+/// One row of the verify table.
+#[derive(Debug, Clone, Serialize)]
+pub struct Row {
+    /// Scene name.
+    pub scene: String,
+    /// Integrator name.
+    pub integrator: String,
+    /// Hard case?
+    pub hard_case: bool,
+    /// max |alpha - golden| over output and stroboscopic times.
+    pub max_err_alpha: Option<f64>,
+    /// max |theta - golden|.
+    pub max_err_theta: Option<f64>,
+    /// The row's error budget.
+    pub budget: Option<f64>,
+    /// Outcome.
+    pub outcome: Outcome,
+    /// The integrator's error message, if it failed.
+    pub message: Option<String>,
+    /// Accepted steps.
+    pub steps: u64,
+    /// RHS evaluations.
+    pub rhs_evals: u64,
+    /// Wall seconds of the run.
+    pub wall_seconds: f64,
+}
+
+fn max_dev(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+fn errors(traj: &Trajectory, g: &Golden) -> (f64, f64) {
+    (
+        max_dev(&traj.alpha, &g.alpha).max(max_dev(&traj.strobe.alpha, &g.strobe.alpha)),
+        max_dev(&traj.theta, &g.theta).max(max_dev(&traj.strobe.theta, &g.strobe.theta)),
+    )
+}
+
+/// Runs one golden scene with one integrator.
+pub fn verify_row(scene: &Scene, golden: &Golden, method: &Method) -> Row {
+    let mut row = Row {
+        scene: golden.name.clone(),
+        integrator: method.name().to_string(),
+        hard_case: golden.hard_case,
+        max_err_alpha: None,
+        max_err_theta: None,
+        budget: None,
+        outcome: Outcome::Error,
+        message: None,
+        steps: 0,
+        rhs_evals: 0,
+        wall_seconds: 0.0,
+    };
+    let traj = match scene.run_with(method) {
+        Ok(t) => t,
+        Err(e) => {
+            row.outcome = if golden.hard_case {
+                Outcome::ClearError
+            } else {
+                Outcome::Error
+            };
+            row.message = Some(e.to_string());
+            return row;
+        }
+    };
+    let (ea, et) = errors(&traj, golden);
+    let reference_uncertainty = golden.agreement.bound;
+    let own = match method {
+        Method::Adaptive(_) | Method::Explicit(_) => {
+            let (rtol, atol) = method
+                .tolerances()
+                .expect("adaptive methods have tolerances");
+            let scale = golden
+                .theta
+                .iter()
+                .chain(&golden.alpha)
+                .fold(1.0f64, |m, v| m.max(v.abs()));
+            Ok(traj.stats.accumulated_tolerance(rtol, atol, scale))
+        }
+        Method::Rk4(rk) => scene
+            .run_with(&Method::Rk4(Rk4 {
+                dt: rk.dt / 2.0,
+                ..*rk
+            }))
+            .map(|half| {
+                let (da, dt) = (
+                    max_dev(&traj.alpha, &half.alpha),
+                    max_dev(&traj.theta, &half.theta),
+                );
+                2.0 * 16.0 / 15.0 * da.max(dt) + 1e-12
+            }),
+    };
+    row.steps = traj.stats.steps;
+    row.rhs_evals = traj.stats.rhs_evals;
+    row.wall_seconds = traj.stats.wall_seconds;
+    row.max_err_alpha = Some(ea);
+    row.max_err_theta = Some(et);
+    match own {
+        Ok(own) => {
+            let budget = own + reference_uncertainty;
+            row.budget = Some(budget);
+            row.outcome = if ea <= budget && et <= budget {
+                Outcome::Pass
+            } else {
+                Outcome::Fail
+            };
+        }
+        Err(e) => {
+            row.outcome = if golden.hard_case {
+                Outcome::ClearError
+            } else {
+                Outcome::Error
+            };
+            row.message = Some(format!(
+                "half-step run for the Richardson budget failed: {e}"
+            ));
+        }
+    }
+    row
+}
+
+/// Loads every golden scene of `dir` with its golden file (errors name the file).
+pub fn load_all(dir: &Path) -> Result<Vec<(Scene, Golden)>, GoldenError> {
+    golden::scene_files(dir)?
+        .into_iter()
+        .map(|path| {
+            let err = |message: String| GoldenError {
+                path: path.display().to_string(),
+                message,
+            };
+            let spec = SceneFile::read(&path).map_err(|e| err(e.to_string()))?;
+            let g = Golden::load(&golden::golden_path(dir, &path), &spec)?;
+            let mut scene = Scene::new(spec).map_err(|e| err(e.to_string()))?;
+            // Compare on exactly the golden times.
+            scene.times = g.t.clone();
+            Ok((scene, g))
+        })
+        .collect()
+}
+
+/// The whole verify table, rows in (scene, integrator) order whatever the thread count.
+pub fn verify(dir: &Path, methods: &[Method]) -> Result<Vec<Row>, GoldenError> {
+    let pairs = load_all(dir)?;
+    let jobs: Vec<(usize, usize)> = (0..pairs.len())
+        .flat_map(|i| (0..methods.len()).map(move |j| (i, j)))
+        .collect();
+    let pb = crate::progress::bar(jobs.len() as u64, "verify");
+    let rows = jobs
+        .par_iter()
+        .map(|&(i, j)| {
+            let row = verify_row(&pairs[i].0, &pairs[i].1, &methods[j]);
+            pb.inc(1);
+            row
+        })
+        .collect();
+    pb.finish_and_clear();
+    Ok(rows)
+}
+
+/// The table as markdown.
+pub fn markdown(rows: &[Row]) -> String {
+    let mut s = String::from("| scene | integrator | max err alpha | max err theta | budget | outcome | steps | RHS evals | wall s |\n|---|---|---|---|---|---|---|---|---|\n");
+    let f = |v: Option<f64>| v.map(|v| format!("{v:.2e}")).unwrap_or_else(|| "-".into());
+    for r in rows {
+        let outcome = match (&r.outcome, &r.message) {
+            (o, Some(m)) => format!("{o:?}: {}", m.chars().take(90).collect::<String>()),
+            (o, None) => format!("{o:?}"),
+        };
+        s += &format!(
+            "| {}{} | {} | {} | {} | {} | {} | {} | {} | {:.4} |\n",
+            r.scene,
+            if r.hard_case { " (hard)" } else { "" },
+            r.integrator,
+            f(r.max_err_alpha),
+            f(r.max_err_theta),
+            f(r.budget),
+            outcome,
+            r.steps,
+            r.rhs_evals,
+            r.wall_seconds
+        );
+    }
+    s
+}

@@ -1,0 +1,406 @@
+//! Figures: multi-panel line and scatter plots written as PNG and SVG (`plotters`), with the
+//! data behind every panel as JSON beside them, so a figure can be looked at and checked.
+//!
+//! Text is drawn with the bundled DejaVu Sans (assets/fonts, free licence), so figures render
+//! the same on every machine without a system font lookup.
+
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Style {
+    /// Solid line.
+    Line,
+    /// Dashed line.
+    Dashed,
+    /// Markers only.
+    Points,
+}
+
+/// One curve of a panel.
+#[derive(Debug, Clone, Serialize)]
+pub struct Series {
+    /// Legend label (empty: no legend entry).
+    pub label: String,
+    /// Abscissae.
+    pub x: Vec<f64>,
+    /// Ordinates.
+    pub y: Vec<f64>,
+    /// Drawing style.
+    pub style: Style,
+    /// Palette index (`None`: the series' position in the panel).
+    pub color: Option<usize>,
+}
+
+impl Series {
+    /// A solid line.
+    pub fn line(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>) -> Self {
+        Self {
+            label: label.into(),
+            x,
+            y,
+            style: Style::Line,
+            color: None,
+        }
+    }
+    /// Markers.
+    pub fn points(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>) -> Self {
+        Self {
+            label: label.into(),
+            x,
+            y,
+            style: Style::Points,
+            color: None,
+        }
+    }
+    /// A dashed line.
+    pub fn dashed(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>) -> Self {
+        Self {
+            label: label.into(),
+            x,
+            y,
+            style: Style::Dashed,
+            color: None,
+        }
+    }
+    /// Sets the palette index.
+    pub fn color(mut self, index: usize) -> Self {
+        self.color = Some(index);
+        self
+    }
+}
+
+/// One panel: axes, labels and curves.
+#[derive(Debug, Clone, Serialize, Default)]
+pub struct Panel {
+    /// Panel title, e.g. `(a) theta vs t`.
+    pub title: String,
+    /// x-axis label with the paper's symbol and unit.
+    pub x_label: String,
+    /// y-axis label.
+    pub y_label: String,
+    /// Curves.
+    pub series: Vec<Series>,
+    /// Fixed x range (`None`: from the data).
+    pub x_range: Option<(f64, f64)>,
+    /// Fixed y range (`None`: from the data).
+    pub y_range: Option<(f64, f64)>,
+    /// Logarithmic x axis.
+    pub log_x: bool,
+    /// Logarithmic y axis.
+    pub log_y: bool,
+}
+
+impl Panel {
+    /// A panel with title and axis labels.
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+    ) -> Self {
+        Self {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            ..Self::default()
+        }
+    }
+    /// Adds a curve.
+    pub fn with(mut self, s: Series) -> Self {
+        self.series.push(s);
+        self
+    }
+    /// Fixes the x range.
+    pub fn x_range(mut self, lo: f64, hi: f64) -> Self {
+        self.x_range = Some((lo, hi));
+        self
+    }
+    /// Fixes the y range.
+    pub fn y_range(mut self, lo: f64, hi: f64) -> Self {
+        self.y_range = Some((lo, hi));
+        self
+    }
+    /// Logarithmic axes.
+    pub fn log_log(mut self) -> Self {
+        self.log_x = true;
+        self.log_y = true;
+        self
+    }
+}
+
+/// A figure: panels on a grid.
+#[derive(Debug, Clone, Serialize)]
+pub struct Figure {
+    /// File stem, e.g. `fig5`.
+    pub name: String,
+    /// Caption (goes into the JSON and reports).
+    pub caption: String,
+    /// Panels, row by row.
+    pub panels: Vec<Panel>,
+    /// Panels per row.
+    pub columns: usize,
+}
+
+/// A figure could not be written.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot write figure {name}: {message}")]
+pub struct FigureError {
+    /// Figure name.
+    pub name: String,
+    /// What failed.
+    pub message: String,
+}
+
+const PALETTE: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
+];
+
+static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+
+fn register_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        // Registration only fails on a malformed font, which the bundled file is not.
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+}
+
+impl Figure {
+    /// A figure with the given name and caption.
+    pub fn new(name: impl Into<String>, caption: impl Into<String>, columns: usize) -> Self {
+        Self {
+            name: name.into(),
+            caption: caption.into(),
+            panels: Vec::new(),
+            columns: columns.max(1),
+        }
+    }
+
+    /// Adds a panel.
+    pub fn with(mut self, p: Panel) -> Self {
+        self.panels.push(p);
+        self
+    }
+
+    /// Writes `NAME.png`, `NAME.svg` and `NAME.json` into `dir`; returns the paths.
+    pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
+        let err = |message: String| FigureError {
+            name: self.name.clone(),
+            message,
+        };
+        std::fs::create_dir_all(dir).map_err(|e| err(e.to_string()))?;
+        register_font();
+        let rows = self.panels.len().div_ceil(self.columns).max(1);
+        let size = (520 * self.columns as u32, 400 * rows as u32);
+        let png = dir.join(format!("{}.png", self.name));
+        let svg = dir.join(format!("{}.svg", self.name));
+        let json = dir.join(format!("{}.json", self.name));
+        {
+            let root = BitMapBackend::new(&png, size).into_drawing_area();
+            self.draw(&root, rows).map_err(err)?;
+            root.present().map_err(|e| err(e.to_string()))?;
+        }
+        {
+            let root = SVGBackend::new(&svg, size).into_drawing_area();
+            self.draw(&root, rows).map_err(err)?;
+            root.present().map_err(|e| err(e.to_string()))?;
+        }
+        let text = serde_json::to_string_pretty(self).map_err(|e| err(e.to_string()))?;
+        std::fs::write(&json, text).map_err(|e| err(e.to_string()))?;
+        Ok(vec![png, svg, json])
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        rows: usize,
+    ) -> Result<(), String> {
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let areas = root.split_evenly((rows, self.columns));
+        for (panel, area) in self.panels.iter().zip(areas.iter()) {
+            draw_panel(panel, area)?;
+        }
+        Ok(())
+    }
+}
+
+fn transform(v: f64, log: bool) -> Option<f64> {
+    let out = if log {
+        (v > 0.0).then(|| v.log10())?
+    } else {
+        v
+    };
+    out.is_finite().then_some(out)
+}
+
+fn range(
+    panel: &Panel,
+    fixed: Option<(f64, f64)>,
+    log: bool,
+    pick: impl Fn(&Series) -> &Vec<f64>,
+) -> (f64, f64) {
+    if let Some((lo, hi)) = fixed {
+        let lo = transform(lo, log).unwrap_or(0.0);
+        let hi = transform(hi, log).unwrap_or(1.0);
+        return (lo, hi);
+    }
+    let vals = panel
+        .series
+        .iter()
+        .flat_map(|s| pick(s).iter().filter_map(|&v| transform(v, log)));
+    let (lo, hi) = vals.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+        (l.min(v), h.max(v))
+    });
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let pad = if hi > lo {
+        0.04 * (hi - lo)
+    } else {
+        0.5 * lo.abs().max(1e-3)
+    };
+    (lo - pad, hi + pad)
+}
+
+fn tick_label(v: f64, log: bool) -> String {
+    // A tick at zero computed as a sum of steps can come out as ~1e-17: print it as 0.
+    let v = if !log && v.abs() < 1e-12 { 0.0 } else { v };
+    if log {
+        format!("1e{}", v.round() as i64)
+    } else if v.abs() < 1e-12 {
+        "0".to_string()
+    } else if v.abs() >= 1e-3 && v.abs() < 1e4 {
+        let s = format!("{v:.4}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        format!("{v:.1e}")
+    }
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    panel: &Panel,
+    area: &DrawingArea<DB, Shift>,
+) -> Result<(), String> {
+    let (x0, x1) = range(panel, panel.x_range, panel.log_x, |s| &s.x);
+    let (y0, y1) = range(panel, panel.y_range, panel.log_y, |s| &s.y);
+    let mut chart = ChartBuilder::on(area)
+        .caption(&panel.title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(62)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|e| e.to_string())?;
+    let (lx, ly) = (panel.log_x, panel.log_y);
+    chart
+        .configure_mesh()
+        .x_desc(panel.x_label.as_str())
+        .y_desc(panel.y_label.as_str())
+        .label_style(("sans-serif", 13))
+        .axis_desc_style(("sans-serif", 15))
+        .x_label_formatter(&|v| tick_label(*v, lx))
+        .y_label_formatter(&|v| tick_label(*v, ly))
+        .x_labels(if lx {
+            ((x1 - x0).ceil() as usize + 1).clamp(2, 12)
+        } else {
+            6
+        })
+        .y_labels(if ly {
+            ((y1 - y0).ceil() as usize + 1).clamp(2, 12)
+        } else {
+            6
+        })
+        .light_line_style(WHITE.mix(0.0))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    let mut legend = false;
+    for (i, s) in panel.series.iter().enumerate() {
+        let color = PALETTE[s.color.unwrap_or(i) % PALETTE.len()];
+        // A NaN or non-positive value on a log axis breaks a line into segments.
+        let mut segments: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+        for (&x, &y) in s.x.iter().zip(&s.y) {
+            match (transform(x, lx), transform(y, ly)) {
+                (Some(x), Some(y)) => segments.last_mut().expect("non-empty").push((x, y)),
+                _ => segments.push(Vec::new()),
+            }
+        }
+        let mut first = true;
+        for seg in segments.into_iter().filter(|s| !s.is_empty()) {
+            let anno = match s.style {
+                Style::Line => chart.draw_series(LineSeries::new(seg, color.stroke_width(2))),
+                Style::Dashed => {
+                    chart.draw_series(DashedLineSeries::new(seg, 6, 4, color.stroke_width(2)))
+                }
+                Style::Points => {
+                    chart.draw_series(seg.into_iter().map(|p| Circle::new(p, 3, color.filled())))
+                }
+            }
+            .map_err(|e| e.to_string())?;
+            if first && !s.label.is_empty() {
+                legend = true;
+                anno.label(s.label.as_str()).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+                });
+            }
+            first = false;
+        }
+    }
+    if legend {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.3))
+            .label_font(("sans-serif", 13))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn writes_png_svg_and_json() {
+        let dir = std::env::temp_dir().join(format!("vesicle-fig-test-{}", std::process::id()));
+        let x: Vec<f64> = (0..50).map(|i| i as f64 / 10.0).collect();
+        let fig = Figure::new("demo", "a sine and its square", 2)
+            .with(Panel::new("(a) sin", "t", "θ/π").with(Series::line(
+                "sin t",
+                x.clone(),
+                x.iter().map(|v| v.sin()).collect(),
+            )))
+            .with(
+                Panel::new("(b) log", "t", "error")
+                    .log_log()
+                    .with(Series::points(
+                        "t^2",
+                        x.clone(),
+                        x.iter().map(|v| v * v).collect(),
+                    )),
+            );
+        let paths = fig.write(&dir).unwrap();
+        for p in &paths {
+            assert!(
+                std::fs::metadata(p).unwrap().len() > 100,
+                "{} too small",
+                p.display()
+            );
+        }
+        let png = std::fs::read(&paths[0]).unwrap();
+        assert_eq!(&png[1..4], b"PNG");
+    }
+}
