@@ -1,11 +1,24 @@
 #!/usr/bin/env bash
 # The project's test command, for a fresh machine of this kind (Rust from rustup, CPython 3.11,
-# PyPI reachable): sets up the pinned Python reference environment (.venv), builds in one
-# (release) profile with the pyo3 bridge, and runs every test, including the live SciPy/diffrax
-# cross-check of the committed golden files. The default build (no libpython) is built too.
+# PyPI reachable). In order, each step failing the run:
+#   1. the pinned Python reference environment (.venv, ci/setup-python.sh);
+#   2. formatting (`cargo fmt --check`) and lints (`cargo clippy --all-targets -D warnings`)
+#      of the whole workspace, with the pyo3 bridge;
+#   3. the Python self-tests of the reference scripts (trajectories, and the independent
+#      analysis reference when present);
+#   4. every Rust test of every crate in one (release) profile with the pyo3 bridge, including
+#      the live SciPy/diffrax cross-check of the committed golden files and the doctests.
+# The default build (no libpython) is built too.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 export CARGO_TERM_COLOR=never
+features="vesicle-cli/reference,vesicle-harness/reference"
 bash ci/setup-python.sh
+cargo fmt --all --check
+cargo clippy --release --locked --workspace --all-targets --features "$features" -- -D warnings
+.venv/bin/python reference/python/selftest.py
+if [[ -f reference/python/analysis_selftest.py ]]; then
+    .venv/bin/python reference/python/analysis_selftest.py
+fi
 cargo build --release --locked --workspace
-cargo test --release --locked --workspace --features vesicle-cli/reference,vesicle-harness/reference
+cargo test --release --locked --workspace --features "$features"

@@ -150,7 +150,7 @@ fn gtsv(dl: &mut [C], d: &mut [C], du: &mut [C], rhs: &mut [C]) -> bool {
             }
             let fact = dl[i] / d[i];
             d[i + 1] -= fact * du[i];
-            rhs[i + 1] = rhs[i + 1] - fact * rhs[i];
+            rhs[i + 1] -= fact * rhs[i];
             dl[i] = C::new(0.0, 0.0);
         } else {
             let fact = d[i] / dl[i];

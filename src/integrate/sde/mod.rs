@@ -93,6 +93,7 @@ impl SdeMethod {
             .map(|i| [Self::EulerMaruyama, Self::Heun][i])
     }
     /// Integrates one path with this method (static dispatch; see [`integrate_path`]).
+    #[allow(clippy::too_many_arguments)] // the free function's arguments plus `self`
     pub fn integrate_path<P: ScalarSde, W: FnMut(f64) -> f64>(
         self,
         problem: &P,
