@@ -1,0 +1,1 @@
+"""Independent reference of the vesicle-ks analyses (issue 12)."""
