@@ -88,13 +88,17 @@ def _fp_near(gamma, eta, alpha_near):
     return min(fps, key=lambda fp: abs(fp["alpha"] - alpha_near))
 
 
-def lyapunov_coefficient(gamma, eta, alpha, theta, eps=(2e-4, 1e-3)):
+def lyapunov_coefficient(gamma, eta, alpha, theta, eps=(2e-4, 1e-3), jac_fn=None):
     """First Lyapunov coefficient at a Hopf point (Kuznetsov (3.20)):
     l1 = Re[<p, C(q,q,qb)> - 2 <p, B(q, A^-1 B(q,qb))> + <p, B(qb, (2 i w - A)^-1 B(q,q))>]/(2w)
-    with A q = i w q, A^T p = -i w p, <p, q> = conj(p) . q = 1. Returns (l1, error estimate,
+    with A q = i w q, A^T p = -i w p, <p, q> = conj(p) . q = 1 and <q, q> = 1 (numpy's unit
+    eigenvector; l1 scales with |q|^2, only its sign is invariant). Returns (l1, error estimate,
     omega)."""
     x0 = np.array([alpha, theta])
-    a = jacobian(alpha, theta, gamma, eta)
+    if jac_fn is None:
+        def jac_fn(x):
+            return jacobian(x[0], x[1], gamma, eta)
+    a = jac_fn(x0)
     ev, vec = np.linalg.eig(a)
     k = int(np.argmax(ev.imag))
     w = ev[k].imag
@@ -104,8 +108,7 @@ def lyapunov_coefficient(gamma, eta, alpha, theta, eps=(2e-4, 1e-3)):
     pv = vect[:, kt]
     pv = pv / np.conj(np.vdot(pv, q))  # now vdot(pv, q) = conj(pv) . q = 1
 
-    def J(x):
-        return jacobian(x[0], x[1], gamma, eta)
+    J = jac_fn
 
     def l1_with(e):
         def b2(u, v):  # real u, complex v
