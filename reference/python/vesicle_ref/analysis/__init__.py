@@ -60,8 +60,34 @@ def _plain(x):
 
 
 def golden(spec: dict) -> dict:
-    """Run every analysis the spec lists; see reference/python/ANALYSIS.md... (the schema is
-    documented in tests/golden/analysis/spec.json's "schema" field)."""
+    """Run every analysis the spec lists (keys: bifurcations, steady, fixed_points,
+    rotation_numbers, attractors; each a list of points, see tests/golden/analysis/spec.json)
+    and return plain JSON-able results with the tolerances and library versions used.
+
+    bifurcations[i]: {amplitude, eta_in, mean, f_from, f_to, attractors_at_start, selection,
+      followed: {map: "Q"|"P", index: j (Q_j) or winding k (P), start_state, start_multipliers},
+      status: "destabilised"|"reached"|"lost"|"left_window"|"max_steps", lost_reason, steps,
+      end: {frequency, state, stable}, events: [{type: "fold"|"pitchfork_of_P"|
+      "period_doubling"|"neimark_sacker"|"branch_point", frequency, state [alpha, theta (rad,
+      lifted)], map_multipliers [[re, im]] (of DQ_j or DP), P_multipliers [[re, im]], moduli,
+      stable (after the event), destabilising, stable_before}], first_destabilising: {type,
+      frequency} | null}
+    steady[i]: {shear, eta_B_rest_equals_1, tt_end_type: "hopf"|"saddle_node", eta_tt_end,
+      hopf: {eta, state, trace, det, omega, period_2pi_over_omega, lyapunov_l1,
+      lyapunov_l1_error, criticality} (Hopf case), tt_end_state (saddle-node case),
+      tb_start_type: "cycle_through_sphere"|"saddle_node_on_invariant_circle"|...,
+      eta_tb_start, sw_cycle_below / tb_cycle_above or tb_check (the cycles either side),
+      tt_points: [{eta_in, alpha, theta, eigenvalues [[re, im]], stable, focus,
+      period_2pi_over_omega}]}
+    fixed_points[i]: {amplitude, eta_in, mean, frequency, fixed_points: [{period, winding,
+      state, theta_mod_pi, multipliers [[re, im]], moduli, stable, symmetric,
+      reflection_index, half_map_multipliers, n_starts, basin_fraction}]}
+    rotation_numbers[i]: {mean, amplitude, eta_in, frequency, rotation_number (half-turns
+      of theta per shear period), error, deviation_bound, halves_difference, ...}
+    attractors[i]: {amplitude, eta_in, mean, frequency, n_starts, n_attractors,
+      attractors: [... as fixed_points, with points (the cycle's states)],
+      unresolved_fraction, lost_fraction, max_periods, periods_used}
+    """
     from ..solve import versions
 
     t0 = time.time()
