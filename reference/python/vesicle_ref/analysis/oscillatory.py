@@ -76,6 +76,11 @@ def bifurcations(amplitude, eta, mean=0.0, f_from=0.25, f_to=0.003, starts=None,
             e["type"] = "pitchfork_of_P"  # DQ multiplier -1: symmetry-breaking pitchfork
         events.append(e)
     fd = res["first_destabilising_event"]
+    if res["status"] == "lost":
+        # Diagnose: a cycle that approaches the sphere (alpha -> 0, where the model is
+        # singular and theta jumps) cannot be continued in (alpha, theta).
+        out["end_alpha_min"] = cycle_alpha_min(p, res["end"]["param"], res["end"]["state"],
+                                               0.5 if kind == "Q" else 1.0)
     out.update(
         followed={"map": kind, "index": index, "start_state": cyc["state"],
                   "start_multipliers": cyc["multipliers"]},
@@ -87,6 +92,16 @@ def bifurcations(amplitude, eta, mean=0.0, f_from=0.25, f_to=0.003, starts=None,
             "type": events[fd]["type"], "frequency": events[fd]["frequency"]},
     )
     return out
+
+
+def cycle_alpha_min(p, f, y, s_end):
+    """Smallest alpha along the trajectory from y over s in [0, s_end] (dense DOP853)."""
+    from scipy.integrate import solve_ivp
+
+    from .field import plain
+    sol = solve_ivp(plain(p, f), (0.0, s_end), y, method="DOP853", rtol=1e-11, atol=1e-13,
+                    dense_output=True)
+    return float(np.min(sol.sol(np.linspace(0.0, s_end, 20001))[0]))
 
 
 def _jac_at(fmap, e):
