@@ -205,6 +205,13 @@ enum GoldenAction {
         #[arg(long)]
         golden: Option<PathBuf>,
     },
+    /// Regenerate the analysis goldens (tests/golden/analysis/analysis.json) from the
+    /// independent Python analysis reference, for the points of tests/golden/analysis/spec.json.
+    RegenerateAnalysis {
+        /// Golden directory (default: this source tree's tests/golden).
+        #[arg(long)]
+        golden: Option<PathBuf>,
+    },
 }
 
 /// A failed command: its message and exit code.
@@ -283,6 +290,23 @@ fn regenerate(scenes: Vec<PathBuf>, golden: Option<PathBuf>) -> Result<(), Failu
         eprintln!("wrote {}", p.display());
     }
     Ok(())
+}
+
+#[cfg(feature = "reference")]
+fn regenerate_analysis(golden: Option<PathBuf>) -> Result<(), Failure> {
+    use vesicle_harness::reference::ReferenceError;
+    let dir = golden.unwrap_or_else(vesicle_harness::verify::golden::default_dir);
+    let written = vesicle_harness::reference::analysis::regenerate(&dir).map_err(|e| match e {
+        ReferenceError::MissingEnvironment { .. } => Failure::invalid(e.to_string()),
+        other => Failure::io(other.to_string()),
+    })?;
+    eprintln!("wrote {}", written.display());
+    Ok(())
+}
+
+#[cfg(not(feature = "reference"))]
+fn regenerate_analysis(_golden: Option<PathBuf>) -> Result<(), Failure> {
+    Err(Failure::invalid("`golden regenerate-analysis` needs the Python bridge: build with `cargo run --release --features vesicle-cli/reference -- golden regenerate-analysis` after `bash ci/setup-python.sh`"))
 }
 
 #[cfg(feature = "reference")]
@@ -405,6 +429,9 @@ fn dispatch(command: Command) -> Result<(), Failure> {
         Command::Golden {
             action: GoldenAction::Regenerate { scenes, golden },
         } => regenerate(scenes, golden),
+        Command::Golden {
+            action: GoldenAction::RegenerateAnalysis { golden },
+        } => regenerate_analysis(golden),
         Command::Geometry { v_star, alpha } => {
             let report = vesicle_ks::model::geometry::geometry_report(v_star, alpha)
                 .map_err(|e| Failure::invalid(format!("invalid geometry request: {e}")))?;

@@ -7,6 +7,7 @@
 //! become [`ReferenceError`]s naming the script, the scene and the traceback; nothing panics
 //! across the boundary.
 
+pub mod analysis;
 pub mod peers;
 pub mod regenerate;
 pub mod sde;
