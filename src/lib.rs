@@ -84,5 +84,6 @@ pub mod error;
 pub mod integrate;
 pub mod model;
 pub mod scene;
+pub mod settings;
 
 pub use error::{Error, Result};

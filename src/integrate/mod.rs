@@ -254,20 +254,20 @@ pub fn convergence_order(steps: &[f64], errors: &[f64]) -> f64 {
     sxy / sxx
 }
 
-/// Validates the tolerances shared by every adaptive integrator.
+/// Validates the tolerances shared by every adaptive integrator, against the one source of
+/// their ranges ([`crate::settings::RTOL`], [`crate::settings::ATOL`]).
 pub(crate) fn check_tolerances(rtol: f64, atol: f64) -> Result<(), IntegrateError> {
-    let bad = |field, value: f64, allowed| {
-        Err(IntegrateError::InvalidSetting {
-            field,
-            value: value.to_string(),
-            allowed,
-        })
-    };
-    if !(rtol.is_finite() && (1e-15..1.0).contains(&rtol)) {
-        return bad("rtol", rtol, "1e-15 <= rtol < 1");
-    }
-    if !(atol.is_finite() && atol > 0.0 && atol < 1.0) {
-        return bad("atol", atol, "0 < atol < 1");
+    for (range, value, field) in [
+        (crate::settings::RTOL, rtol, "rtol"),
+        (crate::settings::ATOL, atol, "atol"),
+    ] {
+        if !range.contains(value) {
+            return Err(IntegrateError::InvalidSetting {
+                field,
+                value: crate::settings::short(value),
+                allowed: range.allowed,
+            });
+        }
     }
     Ok(())
 }

@@ -29,8 +29,6 @@ use std::path::Path;
 
 /// Largest number of output samples a scene may request.
 pub const MAX_SAMPLES: usize = 10_000_000;
-/// Largest end time a scene may request.
-pub const MAX_END_TIME: f64 = 1e7;
 
 /// The `vesicle` block.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

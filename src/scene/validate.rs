@@ -1,20 +1,18 @@
 //! Field-by-field validation of a [`SceneFile`]: every rule names the field, the value and
 //! the allowed range.
 
-use super::{SceneFile, Shape, ShapeKind, ShapeSource, VesicleSpec, MAX_END_TIME, MAX_SAMPLES};
+use super::{SceneFile, Shape, ShapeKind, ShapeSource, VesicleSpec, MAX_SAMPLES};
 use crate::error::SceneError;
 use crate::integrate::diffsol::{Diffsol, Scheme};
 use crate::integrate::rk4::Rk4;
 use crate::integrate::{Explicit, Method, Pair, DEFAULT_MAX_STEPS, METHODS};
 use crate::model::geometry::{MAX_REDUCED_VOLUME, MIN_REDUCED_VOLUME};
 use crate::model::{EllipsoidFamily, PaperFitV09};
+use crate::settings::{self, Range};
 
-fn finite_in(field: &str, v: f64, lo: f64, hi: f64, allowed: &str) -> Result<(), SceneError> {
-    if v.is_finite() && v >= lo && v <= hi {
-        Ok(())
-    } else {
-        Err(SceneError::invalid(field, v, allowed))
-    }
+/// A field the selected method needs: its value, or an error naming it and its range.
+fn required(v: Option<f64>, range: &Range) -> Result<f64, SceneError> {
+    v.ok_or_else(|| SceneError::invalid(range.field, "missing", range.allowed))
 }
 
 /// Selects the shape functions of the `vesicle` block (`shape_functions`, `reduced_volume`).
@@ -55,14 +53,8 @@ pub(super) fn shape_functions(v: &VesicleSpec) -> Result<Shape, SceneError> {
 /// `alpha_max` and rest shape.
 pub(super) fn validate(s: &SceneFile, alpha_max: f64, alpha_rest: f64) -> Result<(), SceneError> {
     let v = &s.vesicle;
-    if !(v.eta_in.is_finite() && v.eta_in > 0.0 && v.eta_in <= 1e6) {
-        return Err(SceneError::invalid(
-            "vesicle.eta_in",
-            v.eta_in,
-            "0 < eta_in <= 1e6",
-        ));
-    }
-    finite_in("vesicle.eta_mb", v.eta_mb, 0.0, 1e6, "0 <= eta_mb <= 1e6")?;
+    settings::ETA_IN.check(v.eta_in)?;
+    settings::ETA_MB.check(v.eta_mb)?;
     if v.eta_mb != 0.0 && v.shape_functions == Some(ShapeSource::PaperFit) {
         return Err(SceneError::invalid(
             "vesicle.eta_mb",
@@ -71,28 +63,10 @@ pub(super) fn validate(s: &SceneFile, alpha_max: f64, alpha_rest: f64) -> Result
         ));
     }
     let f = &s.flow;
-    finite_in("flow.mean", f.mean, -1e6, 1e6, "finite, |mean| <= 1e6")?;
-    finite_in(
-        "flow.amplitude",
-        f.amplitude,
-        0.0,
-        1e6,
-        "0 <= amplitude <= 1e6",
-    )?;
-    finite_in(
-        "flow.frequency",
-        f.frequency,
-        0.0,
-        1e6,
-        "0 <= frequency <= 1e6 (0: steady)",
-    )?;
-    finite_in(
-        "initial.theta",
-        s.initial.theta,
-        -1e6,
-        1e6,
-        "finite radians, |theta| <= 1e6",
-    )?;
+    settings::MEAN.check(f.mean)?;
+    settings::AMPLITUDE.check(f.amplitude)?;
+    settings::FREQUENCY.check(f.frequency)?;
+    settings::THETA.check(s.initial.theta)?;
     match (v.shape, s.initial.alpha) {
         (ShapeKind::Deformable, None) => {
             return Err(SceneError::invalid(
@@ -122,13 +96,7 @@ pub(super) fn validate(s: &SceneFile, alpha_max: f64, alpha_rest: f64) -> Result
         _ => {}
     }
     let t = &s.time;
-    if !(t.end.is_finite() && t.end > 0.0 && t.end <= MAX_END_TIME) {
-        return Err(SceneError::invalid(
-            "time.end",
-            t.end,
-            format!("0 < end <= {MAX_END_TIME:e}"),
-        ));
-    }
+    settings::END.check(t.end)?;
     if t.samples == 0 || t.samples > MAX_SAMPLES {
         return Err(SceneError::invalid(
             "time.samples",
@@ -189,14 +157,8 @@ pub(super) fn method(spec: &super::IntegratorSpec) -> Result<Method, SceneError>
         ));
     }
     if info.adaptive {
-        let rtol = spec.rtol.ok_or_else(|| {
-            SceneError::invalid("integrator.rtol", "missing", "1e-14 <= rtol <= 0.1")
-        })?;
-        finite_in("integrator.rtol", rtol, 1e-14, 0.1, "1e-14 <= rtol <= 0.1")?;
-        let atol = spec.atol.ok_or_else(|| {
-            SceneError::invalid("integrator.atol", "missing", "1e-16 <= atol <= 0.1")
-        })?;
-        finite_in("integrator.atol", atol, 1e-16, 0.1, "1e-16 <= atol <= 0.1")?;
+        let rtol = settings::RTOL.check(required(spec.rtol, &settings::RTOL)?)?;
+        let atol = settings::ATOL.check(required(spec.atol, &settings::ATOL)?)?;
         if let Some(pair) = Pair::from_name(info.name) {
             return Ok(Method::Explicit(Explicit {
                 pair,
@@ -214,12 +176,7 @@ pub(super) fn method(spec: &super::IntegratorSpec) -> Result<Method, SceneError>
             max_steps,
         }))
     } else {
-        let dt = spec
-            .dt
-            .ok_or_else(|| SceneError::invalid("integrator.dt", "missing", "0 < dt <= 1"))?;
-        if !(dt.is_finite() && dt > 0.0 && dt <= 1.0) {
-            return Err(SceneError::invalid("integrator.dt", dt, "0 < dt <= 1"));
-        }
+        let dt = settings::DT.check(required(spec.dt, &settings::DT)?)?;
         Ok(Method::Rk4(Rk4 { dt, max_steps }))
     }
 }

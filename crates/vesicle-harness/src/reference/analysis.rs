@@ -55,8 +55,7 @@ pub fn regenerate(golden_dir: &Path) -> Result<PathBuf, ReferenceError> {
         let spec_py = json
             .call_method1("loads", (spec_json.as_str(),))
             .map_err(|e| describe(py, "json.loads(spec)", e))?;
-        let m =
-            import(py, "vesicle_ref.analysis").map_err(|(what, e)| describe(py, &what, e))?;
+        let m = import(py, "vesicle_ref.analysis").map_err(|(what, e)| describe(py, &what, e))?;
         let result = m
             .getattr("golden")
             .and_then(|f| f.call1((spec_py,)))
