@@ -47,6 +47,17 @@ pub enum IntegrateError {
         /// The allowed range.
         allowed: &'static str,
     },
+    /// A dense solution was evaluated outside its span (dense output never extrapolates,
+    /// forward or backward).
+    #[error("t = {t} is outside the dense solution's span [{t0}, {t_end}]")]
+    OutsideSpan {
+        /// The requested time.
+        t: f64,
+        /// Start of the span.
+        t0: f64,
+        /// End of the span.
+        t_end: f64,
+    },
     /// A failure reported by the diffsol backend that has no structured counterpart above.
     #[error("{method} failed at t = {t}: {message}")]
     Backend {

@@ -12,8 +12,25 @@
 //! FSAL: `v(t + h, y_{n+1})` is the next step's first stage, so an accepted step costs 12
 //! RHS evaluations. The controller exponent is 1/8 (Hairer: the estimate behaves like
 //! `h^8` in practice).
+//!
+//! **Dense output** (HNW I, Sec. II.6, "Dense output for DOP853"; the coefficients are those
+//! published with Hairer's DOP853 code, <https://www.unige.ch/~hairer/software.html>): three
+//! extra stages per accepted step,
+//! ```text
+//! k_i = v(t + c_i h, y + h sum_j a_ij k_j),   i = 14, 15, 16,  c = (0.1, 0.2, 7/9)
+//! ```
+//! using `k_13 = v(t + h, y_{n+1})` (the FSAL stage), give the 7th-order continuous
+//! extension in the nested form of [`super::dense`]:
+//! ```text
+//! r1 = y_n, r2 = y_{n+1} - y_n, r3 = h k_1 - r2, r4 = r2 - h k_13 - r3,
+//! r_{5+m} = h sum_{i=1}^{16} d_{m,i} k_i,   m = 0..3
+//! u(s) = r1 + s (r2 + s1 (r3 + s (r4 + s1 (r5 + s (r6 + s1 (r7 + s r8)))))),  s1 = 1 - s
+//! ```
+//! The first four rows are the cubic Hermite interpolant of the step; `r5 ... r8` raise it to
+//! order 7 (local error O(h^8)), the same order as the propagated solution minus one.
 
-use super::explicit::{Attempt, EmbeddedPair};
+use super::dense::Segment;
+use super::explicit::{Attempt, EmbeddedPair, Stages};
 use super::{Kind, MethodInfo};
 use crate::model::VectorField;
 
@@ -237,10 +254,195 @@ const BHH: [(usize, f64); 3] = [
     (11, 0.220588235294117647058823529412e-1),
 ];
 
+/// Nodes of the three dense-output stages 14, 15, 16.
+const C_DENSE: [f64; 3] = [0.1, 0.2, 0.777777777777777777777777777778];
+/// Coupling of the dense-output stages 14, 15, 16 to stages 1 ... 15 (index = stage - 1;
+/// stage 13 is the FSAL stage `v(t + h, y_{n+1})`).
+const A_DENSE: [[f64; 15]; 3] = [
+    [
+        5.61675022830479523392909219681e-2,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        2.53500210216624811088794765333e-1,
+        -2.46239037470802489917441475441e-1,
+        -1.24191423263816360469010140626e-1,
+        1.5329179827876569731206322685e-1,
+        8.20105229563468988491666602057e-3,
+        7.56789766054569976138603589584e-3,
+        -8.298e-3,
+        0.0,
+        0.0,
+    ],
+    [
+        3.18346481635021405060768473261e-2,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        2.83009096723667755288322961402e-2,
+        5.35419883074385676223797384372e-2,
+        -5.49237485713909884646569340306e-2,
+        0.0,
+        0.0,
+        -1.08347328697249322858509316994e-4,
+        3.82571090835658412954920192323e-4,
+        -3.40465008687404560802977114492e-4,
+        1.41312443674632500278074618366e-1,
+        0.0,
+    ],
+    [
+        -4.28896301583791923408573538692e-1,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        -4.69762141536116384314449447206,
+        7.68342119606259904184240953878,
+        4.06898981839711007970213554331,
+        3.56727187455281109270669543021e-1,
+        0.0,
+        0.0,
+        0.0,
+        -1.39902416515901462129418009734e-3,
+        2.9475147891527723389556272149,
+        -9.15095847217987001081870187138,
+    ],
+];
+/// The weights `d_{m,i}` of rows `r5 ... r8` (index = stage - 1; stages 2 ... 5 do not enter).
+const D: [[f64; 16]; 4] = [
+    [
+        -0.84289382761090128651353491142e1,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.56671495351937776962531783590,
+        -0.30689499459498916912797304727e1,
+        0.23846676565120698287728149680e1,
+        0.21170345824450282767155149946e1,
+        -0.87139158377797299206789907490,
+        0.22404374302607882758541771650e1,
+        0.63157877876946881815570249290,
+        -0.88990336451333310820698117400e-1,
+        0.18148505520854727256656404962e2,
+        -0.91946323924783554000451984436e1,
+        -0.44360363875948939664310572000e1,
+    ],
+    [
+        0.10427508642579134603413151009e2,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.24228349177525818288430175319e3,
+        0.16520045171727028198505394887e3,
+        -0.37454675472269020279518312152e3,
+        -0.22113666853125306036270938578e2,
+        0.77334326684722638389603898808e1,
+        -0.30674084731089398182061213626e2,
+        -0.93321305264302278729567221706e1,
+        0.15697238121770843886131091075e2,
+        -0.31139403219565177677282850411e2,
+        -0.93529243588444783865713862664e1,
+        0.35816841486394083752465898540e2,
+    ],
+    [
+        0.19985053242002433820987653617e2,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        -0.38703730874935176555105901742e3,
+        -0.18917813819516756882830838328e3,
+        0.52780815920542364900561016686e3,
+        -0.11573902539959630126141871134e2,
+        0.68812326946963000169666922661e1,
+        -0.10006050966910838403183860980e1,
+        0.77771377980534432092869265740,
+        -0.27782057523535084065932004339e1,
+        -0.60196695231264120758267380846e2,
+        0.84320405506677161018159903784e2,
+        0.11992291136182789328035130030e2,
+    ],
+    [
+        -0.25693933462703749003312586129e2,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        -0.15418974869023643374053993627e3,
+        -0.23152937917604549567536039109e3,
+        0.35763911791061412378285349910e3,
+        0.93405324183624310003907691704e2,
+        -0.37458323136451633156875139351e2,
+        0.10409964950896230045147246184e3,
+        0.29840293426660503123344363579e2,
+        -0.43533456590011143754432175058e2,
+        0.96324553959188282948394950600e2,
+        -0.39177261675615439165231486172e2,
+        -0.14972683625798562581422125276e3,
+    ],
+];
+
 impl EmbeddedPair for Dop853 {
     const ORDER: u32 = 8;
     const CONTROL_ORDER: f64 = 8.0;
     const EVALS_PER_STEP: u64 = 12;
+    const DENSE_ORDER: u32 = 7;
+    const DENSE_EVALS: u64 = 3;
+
+    #[inline(always)]
+    fn dense<const N: usize, M: VectorField<N>>(
+        model: &M,
+        t: f64,
+        h: f64,
+        y: &[f64; N],
+        y1: &[f64; N],
+        f1: &[f64; N],
+        k: &mut Stages<N>,
+    ) -> Option<Segment<N>> {
+        k[12] = *f1;
+        for (m, (a_row, c)) in A_DENSE.iter().zip(C_DENSE).enumerate() {
+            let i = 13 + m;
+            let mut yi = *y;
+            for (j, &a) in a_row.iter().enumerate().take(i) {
+                if a != 0.0 {
+                    for n in 0..N {
+                        yi[n] += h * a * k[j][n];
+                    }
+                }
+            }
+            if model.domain_violation(&yi).is_some() {
+                return None;
+            }
+            k[i] = model.rhs(t + c * h, &yi);
+        }
+        let mut r = [[0.0; N]; 8];
+        for n in 0..N {
+            let ydiff = y1[n] - y[n];
+            let bspl = h * k[0][n] - ydiff;
+            r[0][n] = y[n];
+            r[1][n] = ydiff;
+            r[2][n] = bspl;
+            r[3][n] = ydiff - h * f1[n] - bspl;
+        }
+        for (m, d_row) in D.iter().enumerate() {
+            for (ki, &d) in k.iter().zip(d_row) {
+                if d != 0.0 {
+                    for n in 0..N {
+                        r[4 + m][n] += d * ki[n];
+                    }
+                }
+            }
+            for n in 0..N {
+                r[4 + m][n] *= h;
+            }
+        }
+        Some(Segment { t, h, r })
+    }
 
     #[inline(always)]
     fn attempt<const N: usize, M: VectorField<N>>(
@@ -251,8 +453,8 @@ impl EmbeddedPair for Dop853 {
         h: f64,
         rtol: f64,
         atol: f64,
+        k: &mut Stages<N>,
     ) -> Attempt<N> {
-        let mut k = [[0.0; N]; 12];
         k[0] = *f0;
         for i in 1..12 {
             let mut yi = *y;
@@ -272,7 +474,7 @@ impl EmbeddedPair for Dop853 {
         let mut y_new = *y;
         let mut e5 = [0.0; N];
         let mut e3 = [0.0; N];
-        for (i, ki) in k.iter().enumerate() {
+        for (i, ki) in k.iter().enumerate().take(12) {
             for n in 0..N {
                 y_new[n] += h * B[i] * ki[n];
                 e5[n] += E5[i] * ki[n];

@@ -2,18 +2,29 @@
 //! only *attempts* a step and returns its error estimate; this loop accepts or rejects, picks
 //! the next step size, and lands exactly on every stop time).
 //!
-//! Step-size control (Hairer, Nørsett & Wanner, *Solving ODEs I*, Sec. II.4):
-//! `h_new = h * clamp(safety * err^(-1/(q+1)), fac_min, fac_max)` with `q` the order of the
-//! error estimator's leading term, safety 0.9, `fac_min = 0.333`, `fac_max = 6`; after a
-//! rejection the next step may not grow. The initial step is Hairer's `hinit` estimate.
-//! A trial stage outside the model's domain is a rejection (the step is halved), so a pair
-//! never evaluates the RHS outside `0 < alpha < alpha_max`; a step size below
-//! `1e-14 max(1, |t|)` ends the run with [`IntegrateError::StepSizeUnderflow`].
+//! Step-size control: a [`Controller`] (module [`super::controller`]; default Gustafsson's
+//! PI controller, the elementary I-controller of Hairer's DOP853 selectable for comparison).
+//! The initial step is Hairer's `hinit` estimate. A trial stage outside the model's domain is
+//! a rejection (the step is halved), so a pair never evaluates the RHS outside
+//! `0 < alpha < alpha_max`; a step size below `1e-14 max(1, |t|)` ends the run with
+//! [`IntegrateError::StepSizeUnderflow`].
+//!
+//! Dense output ([`solve_dense`]): the same loop, with the pair's continuous extension
+//! ([`EmbeddedPair::dense`]) built for every accepted step and scanned for events.
 
+use super::controller::{ControlState, Controller};
+use super::dense::{DenseBuilder, DenseSolution, Segment};
+use super::events::Event;
 use super::{check_stops, Solution, Stats};
 use crate::error::IntegrateError;
 use crate::model::VectorField;
+use std::ops::ControlFlow;
 use std::time::Instant;
+
+/// Most stages of any pair (DOP853 with its three dense-output stages: 16).
+pub const MAX_STAGES: usize = 16;
+/// The stage buffer of one step, owned by the solve loop (no allocation per step).
+pub type Stages<const N: usize> = [[f64; N]; MAX_STAGES];
 
 /// The result of one attempted step.
 pub enum Attempt<const N: usize> {
@@ -38,8 +49,13 @@ pub trait EmbeddedPair: Sync {
     const CONTROL_ORDER: f64;
     /// RHS evaluations per attempted step (with FSAL: the stages after the first).
     const EVALS_PER_STEP: u64;
+    /// Order of the continuous extension (DOP853: 7; the Hermite default: 3).
+    const DENSE_ORDER: u32 = 3;
+    /// Extra RHS evaluations of the continuous extension per accepted step.
+    const DENSE_EVALS: u64 = 0;
     /// Attempts a step of size `h` from `(t, y)` with `f0 = v(t, y)`, error scaled by
-    /// `atol + rtol max(|y|, |y_new|)`.
+    /// `atol + rtol max(|y|, |y_new|)`; the stages are left in `k`.
+    #[allow(clippy::too_many_arguments)]
     fn attempt<const N: usize, M: VectorField<N>>(
         model: &M,
         t: f64,
@@ -48,7 +64,24 @@ pub trait EmbeddedPair: Sync {
         h: f64,
         rtol: f64,
         atol: f64,
+        k: &mut Stages<N>,
     ) -> Attempt<N>;
+    /// The dense output of the step just accepted from `(t, y)` to `(t + h, y1)` with
+    /// `f1 = v(t + h, y1)` and the step's stages in `k`; `None` if an extra stage would leave
+    /// the model's domain (the loop then rejects the step and halves it). Default: the cubic
+    /// Hermite interpolant of the end values and slopes ([`Segment::hermite`]).
+    #[allow(clippy::too_many_arguments)]
+    fn dense<const N: usize, M: VectorField<N>>(
+        _model: &M,
+        t: f64,
+        h: f64,
+        y: &[f64; N],
+        y1: &[f64; N],
+        f1: &[f64; N],
+        k: &mut Stages<N>,
+    ) -> Option<Segment<N>> {
+        Some(Segment::hermite(t, h, y, y1, &k[0], f1))
+    }
 }
 
 /// Tolerances and bounds of a run.
@@ -60,6 +93,8 @@ pub struct Control {
     pub atol: f64,
     /// Bound on attempted steps.
     pub max_steps: u64,
+    /// The step-size controller.
+    pub controller: Controller,
 }
 
 #[inline(always)]
@@ -113,14 +148,31 @@ fn initial_step<const N: usize, M: VectorField<N>>(
     (100.0 * h0).min(h1).min(span)
 }
 
-/// Integrates with pair `P` onto every stop time.
-pub fn solve<P: EmbeddedPair, const N: usize, M: VectorField<N>>(
+/// What the solve loop does after an accepted step.
+enum Hook {
+    /// Go on.
+    Continue,
+    /// Reject the step after all (a dense-output stage left the domain): halve it.
+    Reject,
+    /// End the run here (a terminal event).
+    Stop,
+}
+
+/// The adaptive loop shared by [`solve`] and [`solve_dense`]: lands on every stop time, calls
+/// `on_accept(t, h, y, y_new, f_new, k, evals)` after each accepted step, and returns the
+/// states at the stops reached, the final `(t, y)`, and the statistics.
+#[allow(clippy::type_complexity)]
+fn drive<P: EmbeddedPair, const N: usize, M: VectorField<N>, H>(
     model: &M,
     t0: f64,
     y0: [f64; N],
     stops: &[f64],
     c: &Control,
-) -> Result<Solution<N>, IntegrateError> {
+    mut on_accept: H,
+) -> Result<(Vec<[f64; N]>, f64, [f64; N], Stats), IntegrateError>
+where
+    H: FnMut(f64, f64, &[f64; N], &[f64; N], &[f64; N], &mut Stages<N>, &mut u64) -> Hook,
+{
     check_stops(t0, stops)?;
     if let Some(reason) = model.domain_violation(&y0) {
         return Err(IntegrateError::DomainExit {
@@ -146,9 +198,9 @@ pub fn solve<P: EmbeddedPair, const N: usize, M: VectorField<N>>(
         (t_end - t0).max(f64::MIN_POSITIVE),
         &mut stats.rhs_evals,
     );
-    let mut rejected_last = false;
-    let expo = 1.0 / P::CONTROL_ORDER;
-    for &stop in stops {
+    let mut control = ControlState::new(c.controller, P::CONTROL_ORDER);
+    let mut k: Stages<N> = [[0.0; N]; MAX_STAGES];
+    'stops: for &stop in stops {
         while t < stop {
             if stats.steps + stats.rejected >= c.max_steps {
                 return Err(IntegrateError::TooManySteps {
@@ -167,56 +219,116 @@ pub fn solve<P: EmbeddedPair, const N: usize, M: VectorField<N>>(
                 });
             }
             stats.rhs_evals += P::EVALS_PER_STEP;
-            match P::attempt(model, t, &y, &f, h_try, c.rtol, c.atol) {
+            match P::attempt(model, t, &y, &f, h_try, c.rtol, c.atol, &mut k) {
                 Attempt::Done {
                     y: y_new,
                     f: f_new,
                     err,
                 } if err <= 1.0 => {
-                    let factor = (0.9 * err.max(1e-300).powf(-expo)).clamp(0.333, 6.0);
-                    let proposed = if rejected_last {
-                        h_try * factor.min(1.0)
-                    } else {
-                        h_try * factor
-                    };
-                    // A step shortened to land on a stop says little about the next full step:
-                    // keep the step the controller had chosen unless this one asks for more.
-                    h = if last && h_try < h {
-                        h.max(proposed)
-                    } else {
-                        proposed
-                    };
+                    match on_accept(t, h_try, &y, &y_new, &f_new, &mut k, &mut stats.rhs_evals) {
+                        Hook::Reject => {
+                            h = 0.5 * h_try;
+                            stats.rejected += 1;
+                            control.reject(h_try, f64::INFINITY);
+                            continue;
+                        }
+                        Hook::Continue => {}
+                        Hook::Stop => {
+                            stats.steps += 1;
+                            t = if last { stop } else { t + h_try };
+                            y = y_new;
+                            break 'stops;
+                        }
+                    }
+                    h = control.accept(h, h_try, err, last && h_try < h);
                     t = if last { stop } else { t + h_try };
                     y = y_new;
                     f = f_new;
                     stats.steps += 1;
-                    rejected_last = false;
                 }
                 Attempt::Done { err, .. } => {
-                    let factor = if err.is_finite() {
-                        (0.9 * err.powf(-expo)).max(0.333)
-                    } else {
-                        0.25
-                    };
-                    h = h_try * factor;
+                    h = control.reject(h_try, err);
                     stats.rejected += 1;
-                    rejected_last = true;
                 }
                 Attempt::OutOfDomain => {
+                    control.reject(h_try, f64::INFINITY);
                     h = 0.5 * h_try;
                     stats.rejected += 1;
-                    rejected_last = true;
                 }
             }
         }
         out.push(y);
     }
     stats.wall_seconds = start.elapsed().as_secs_f64();
+    Ok((out, t, y, stats))
+}
+
+/// Integrates with pair `P` onto every stop time.
+pub fn solve<P: EmbeddedPair, const N: usize, M: VectorField<N>>(
+    model: &M,
+    t0: f64,
+    y0: [f64; N],
+    stops: &[f64],
+    c: &Control,
+) -> Result<Solution<N>, IntegrateError> {
+    let (y, _, _, stats) = drive::<P, N, M, _>(model, t0, y0, stops, c, |_, _, _, _, _, _, _| {
+        Hook::Continue
+    })?;
     Ok(Solution {
         t: stops.to_vec(),
-        y: out,
+        y,
         stats,
     })
+}
+
+/// Integrates with pair `P` onto every stop time (exact landings) and returns the continuous
+/// solution over `[t0, last stop]` with the `events` found (a terminal one ends the run).
+/// Costs [`EmbeddedPair::DENSE_EVALS`] extra RHS evaluations per step, plus those of event
+/// location.
+pub fn solve_dense<P: EmbeddedPair, const N: usize, M: VectorField<N>>(
+    model: &M,
+    t0: f64,
+    y0: [f64; N],
+    stops: &[f64],
+    events: &[Event],
+    c: &Control,
+) -> Result<DenseSolution<N>, IntegrateError> {
+    check_stops(t0, stops)?;
+    if let Some(reason) = model.domain_violation(&y0) {
+        return Err(IntegrateError::DomainExit {
+            t: t0,
+            state: y0.to_vec(),
+            reason,
+        });
+    }
+    let f0 = model.rhs(t0, &y0);
+    let mut builder = DenseBuilder::new(model, t0, y0, &f0, P::DENSE_ORDER, events, 1024)?;
+    let (stop_y, t_end, y_end, mut stats) = drive::<P, N, M, _>(
+        model,
+        t0,
+        y0,
+        stops,
+        c,
+        |t, h, y, y1, f1, k, evals| match P::dense(model, t, h, y, y1, f1, k) {
+            None => {
+                *evals += P::DENSE_EVALS;
+                Hook::Reject
+            }
+            Some(seg) => {
+                *evals += P::DENSE_EVALS;
+                match builder.push(model, seg, y1, f1, evals) {
+                    ControlFlow::Continue(()) => Hook::Continue,
+                    ControlFlow::Break(()) => Hook::Stop,
+                }
+            }
+        },
+    )?;
+    stats.rhs_evals += 1;
+    let start = Instant::now();
+    let n_reached = stop_y.len();
+    let mut sol = builder.finish(t_end, y_end, stops[..n_reached].to_vec(), stop_y, stats);
+    sol.stats.wall_seconds += start.elapsed().as_secs_f64();
+    Ok(sol)
 }
 
 /// Takes `steps` equal steps of pair `P` from `(t0, y0)` to `t_end` with no error control
@@ -232,8 +344,9 @@ pub fn fixed_steps<P: EmbeddedPair, const N: usize, M: VectorField<N>>(
     let h = (t_end - t0) / steps as f64;
     let mut y = y0;
     let mut f = model.rhs(t0, &y);
+    let mut stages: Stages<N> = [[0.0; N]; MAX_STAGES];
     for k in 0..steps {
-        match P::attempt(model, t0 + k as f64 * h, &y, &f, h, 1.0, 1.0) {
+        match P::attempt(model, t0 + k as f64 * h, &y, &f, h, 1.0, 1.0, &mut stages) {
             Attempt::Done {
                 y: y_new, f: f_new, ..
             } => {

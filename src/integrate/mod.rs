@@ -17,16 +17,28 @@
 //! The SDE integrators of the noisy fixed-shape models (paper Sec. VII) have their own
 //! trait, [`sde::SdeIntegrator`]; see [`sde`].
 //!
+//! **Dense output and events.** [`Integrator::integrate_dense`] returns a
+//! [`dense::DenseSolution`] (the state at any `t` in the span, for one polynomial
+//! evaluation) with the [`events`] found on the way; `rk4` (cubic Hermite) and `dop853` (its
+//! 7th-order extension) provide it, the diffsol methods do not.
+//!
 //! Failures are [`IntegrateError`]s that say where and why; no integrator ever returns a
 //! non-finite state or one outside the model's domain.
 
+pub mod controller;
+pub mod dense;
 pub mod diffsol;
 pub mod dop853;
+pub mod events;
 pub mod explicit;
 pub mod rk4;
 pub mod sde;
 
 pub use crate::error::IntegrateError;
+pub use controller::Controller;
+pub use dense::DenseSolution;
+pub use events::{Direction, Event, EventKind, EventRecord};
+
 use crate::model::VectorField;
 use serde::{Deserialize, Serialize};
 
@@ -82,6 +94,25 @@ pub trait Integrator {
         y0: [f64; N],
         stops: &[f64],
     ) -> Result<Solution<N>, IntegrateError>;
+
+    /// Integrates onto every stop time (exact landings, as [`Integrator::integrate`]) and
+    /// returns the continuous solution over `[t0, last stop]` with the `events` found; a
+    /// terminal event ends the run there. The default says the method has no dense output.
+    fn integrate_dense<const N: usize, M: VectorField<N>>(
+        &self,
+        model: &M,
+        t0: f64,
+        y0: [f64; N],
+        stops: &[f64],
+        events: &[Event],
+    ) -> Result<DenseSolution<N>, IntegrateError> {
+        let _ = (model, t0, y0, stops, events);
+        Err(IntegrateError::InvalidSetting {
+            field: "output.mode",
+            value: format!("dense with {}", self.name()),
+            allowed: "dense output and events need rk4 or dop853 (diffsol methods have no continuous extension here)",
+        })
+    }
 }
 
 /// The default bound on the number of steps of one run.
@@ -117,17 +148,35 @@ pub struct Explicit {
     pub atol: f64,
     /// Bound on attempted steps.
     pub max_steps: u64,
+    /// Step-size controller (default [`Controller::Pi`]).
+    pub controller: Controller,
 }
 
 impl Explicit {
-    /// A pair with tolerances and the default step bound.
+    /// A pair with tolerances, the default step bound and the default controller.
     pub fn new(pair: Pair, rtol: f64, atol: f64) -> Self {
         Self {
             pair,
             rtol,
             atol,
             max_steps: DEFAULT_MAX_STEPS,
+            controller: Controller::default(),
         }
+    }
+
+    /// The same pair with another step-size controller.
+    pub fn with_controller(self, controller: Controller) -> Self {
+        Self { controller, ..self }
+    }
+
+    fn control(&self) -> Result<explicit::Control, IntegrateError> {
+        check_tolerances(self.rtol, self.atol)?;
+        Ok(explicit::Control {
+            rtol: self.rtol,
+            atol: self.atol,
+            max_steps: self.max_steps,
+            controller: self.controller,
+        })
     }
 }
 
@@ -157,14 +206,24 @@ impl Integrator for Explicit {
         y0: [f64; N],
         stops: &[f64],
     ) -> Result<Solution<N>, IntegrateError> {
-        check_tolerances(self.rtol, self.atol)?;
-        let control = explicit::Control {
-            rtol: self.rtol,
-            atol: self.atol,
-            max_steps: self.max_steps,
-        };
+        let control = self.control()?;
         match self.pair {
             Pair::Dop853 => explicit::solve::<dop853::Dop853, N, M>(model, t0, y0, stops, &control),
+        }
+    }
+    fn integrate_dense<const N: usize, M: VectorField<N>>(
+        &self,
+        model: &M,
+        t0: f64,
+        y0: [f64; N],
+        stops: &[f64],
+        events: &[Event],
+    ) -> Result<DenseSolution<N>, IntegrateError> {
+        let control = self.control()?;
+        match self.pair {
+            Pair::Dop853 => explicit::solve_dense::<dop853::Dop853, N, M>(
+                model, t0, y0, stops, events, &control,
+            ),
         }
     }
 }
@@ -200,6 +259,23 @@ impl Method {
             Method::Rk4(m) => m.integrate(model, t0, y0, stops),
             Method::Adaptive(m) => m.integrate(model, t0, y0, stops),
             Method::Explicit(m) => m.integrate(model, t0, y0, stops),
+        }
+    }
+
+    /// Runs the configured integrator with dense output and events
+    /// ([`Integrator::integrate_dense`]).
+    pub fn integrate_dense<const N: usize, M: VectorField<N>>(
+        &self,
+        model: &M,
+        t0: f64,
+        y0: [f64; N],
+        stops: &[f64],
+        events: &[Event],
+    ) -> Result<DenseSolution<N>, IntegrateError> {
+        match self {
+            Method::Rk4(m) => m.integrate_dense(model, t0, y0, stops, events),
+            Method::Adaptive(m) => m.integrate_dense(model, t0, y0, stops, events),
+            Method::Explicit(m) => m.integrate_dense(model, t0, y0, stops, events),
         }
     }
 }

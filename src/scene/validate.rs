@@ -207,6 +207,7 @@ pub(super) fn method(spec: &super::IntegratorSpec) -> Result<Method, SceneError>
                 rtol,
                 atol,
                 max_steps,
+                controller: Default::default(),
             }));
         }
         let scheme = Scheme::from_name(info.name)

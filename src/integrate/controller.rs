@@ -1,0 +1,174 @@
+//! Step-size controllers for the adaptive explicit pairs (default [`Controller::Pi`]) (as in diffrax: the pair only
+//! attempts a step and returns its scaled error `err`; the controller accepts (`err <= 1`)
+//! or rejects and proposes the next step).
+//!
+//! All controllers are instances of Söderlind's general digital filter (G. Söderlind,
+//! "Digital filters in adaptive time-stepping", ACM TOMS 29 (2003) 1–26, eq. (3.8), and
+//! Söderlind & Wang, "Adaptive time-stepping and computational stability", J. Comput. Appl.
+//! Math. 185 (2006) 225–243, Sec. 4):
+//!
+//! ```text
+//! h_{n+1} = h_n * safety * err_n^(-beta1/k) * err_{n-1}^(-beta2/k) * (h_n / h_{n-1})^(-alpha2)
+//! ```
+//! with `k = q + 1` the controller order of the pair's error estimator
+//! ([`super::explicit::EmbeddedPair::CONTROL_ORDER`]), and the ratio `h_{n+1}/h_n` limited
+//! to `[fac_min, fac_max]`.
+//!
+//! | controller | `beta1` | `beta2` | `alpha2` | source |
+//! |---|---|---|---|---|
+//! | [`Controller::I`] | 1 | 0 | 0 | elementary control, HNW I Sec. II.4 eq. (4.13); Hairer's DOP853 defaults (safety 0.9, factors 1/3 ... 6) |
+//! | [`Controller::Pi`] | 0.7 | -0.4 | 0 | Gustafsson's PI controller (K. Gustafsson, ACM TOMS 17 (1991) 533–554; HNW I Sec. IV.2 eq. (2.43c): `alpha = 0.7/k`, `beta = 0.4/k`) |
+//! | [`Controller::H211b`] | 1/b | 1/b | 1/b | Söderlind (2003) Table III, `b = 4` recommended ("H211b": 2nd-order adaptivity, low-pass filter) |
+//!
+//! After a rejection every controller uses the elementary rule on the rejected step's error
+//! (and forbids growth), and the filter history is left untouched, as in Hairer's codes.
+//!
+//! **Stops.** A step shortened to land on a stop time is not the controller's step: its error
+//! and size say little about the next one. The filter state (last error and step ratio)
+//! is not updated by such a step, and the next step keeps the unshortened proposal, unless
+//! the shortened step's own error asks for a smaller one.
+
+use serde::{Deserialize, Serialize};
+
+/// Which step-size controller an explicit pair uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Controller {
+    /// The elementary (integral) controller `h err^(-1/k)`, Hairer's DOP853 defaults: the
+    /// controller before issue 17, kept for side-by-side comparison.
+    I,
+    /// Gustafsson's PI controller (`beta1 = 0.7`, `beta2 = -0.4`): the default (issue 17:
+    /// rejections 30 % -> 4 % and 27 % fewer RHS evaluations at equal error on the TT scene,
+    /// measured by `examples/controller_compare.rs`).
+    #[default]
+    Pi,
+    /// Söderlind's H211b digital filter with `b = 4`.
+    H211b,
+}
+
+impl Controller {
+    /// Every controller, in registry order.
+    pub const ALL: [Controller; 3] = [Controller::I, Controller::Pi, Controller::H211b];
+
+    /// Registry name.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Controller::I => "i",
+            Controller::Pi => "pi",
+            Controller::H211b => "h211b",
+        }
+    }
+
+    /// Looks a controller up by name.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|c| c.name() == name)
+    }
+
+    /// The filter coefficients `(beta1, beta2, alpha2)` of the table above.
+    pub const fn coefficients(self) -> (f64, f64, f64) {
+        match self {
+            Controller::I => (1.0, 0.0, 0.0),
+            Controller::Pi => (0.7, -0.4, 0.0),
+            Controller::H211b => (0.25, 0.25, 0.25),
+        }
+    }
+
+    /// The largest growth factor per step: Hairer's 6 for the elementary and PI controllers
+    /// (measured: a cap of 3 costs the PI controller 5-25 % more RHS evaluations on the bench
+    /// scenes); 3 for H211b, whose step-ratio feedback otherwise overshoots after a slow phase
+    /// (Söderlind & Wang 2006 limit the ratio smoothly to about 1/2 ... 3).
+    pub const fn fac_max(self) -> f64 {
+        match self {
+            Controller::I | Controller::Pi => 6.0,
+            Controller::H211b => 3.0,
+        }
+    }
+}
+
+/// Safety factor (Hairer: 0.9).
+pub const SAFETY: f64 = 0.9;
+/// Smallest step ratio (Hairer: 1/3, written 0.333 in DOP853).
+pub const FAC_MIN: f64 = 0.333;
+/// Floor on a stored error, so that a step with `err = 0` cannot blow the filter up (Hairer's
+/// `facold` floor, 1e-4).
+pub const ERR_FLOOR: f64 = 1e-4;
+
+/// The running state of a controller over one solve.
+#[derive(Debug, Clone, Copy)]
+pub struct ControlState {
+    kind: Controller,
+    inv_k: f64,
+    /// `err_{n-1}` of the last accepted full step.
+    err_prev: f64,
+    /// The last accepted full step size.
+    h_prev: f64,
+    rejected_last: bool,
+}
+
+impl ControlState {
+    /// A fresh controller for a pair of controller order `k`.
+    pub fn new(kind: Controller, k: f64) -> Self {
+        Self {
+            kind,
+            inv_k: 1.0 / k,
+            err_prev: 1.0,
+            h_prev: 0.0,
+            rejected_last: false,
+        }
+    }
+
+    /// The elementary proposal ratio `safety err^(-1/k)` (limited).
+    fn elementary(&self, err: f64) -> f64 {
+        (SAFETY * err.max(1e-300).powf(-self.inv_k)).clamp(FAC_MIN, self.kind.fac_max())
+    }
+
+    /// The step after an accepted step of size `h_try` with error `err`, given the step `h`
+    /// the controller had proposed; `shortened` when `h_try < h` only to land on a stop.
+    pub fn accept(&mut self, h: f64, h_try: f64, err: f64, shortened: bool) -> f64 {
+        if self.kind == Controller::I {
+            // The controller before issue 17, unchanged (the comparison baseline).
+            let factor = self.elementary(err);
+            let proposed = if self.rejected_last {
+                h_try * factor.min(1.0)
+            } else {
+                h_try * factor
+            };
+            self.rejected_last = false;
+            return if shortened { h.max(proposed) } else { proposed };
+        }
+        if shortened {
+            // Not the controller's step: keep the proposal and the history, unless this
+            // step's error already says the proposal is too large.
+            let own = h_try * self.elementary(err);
+            self.rejected_last = false;
+            return h.min(own.max(h_try));
+        }
+        let (b1, b2, a2) = self.kind.coefficients();
+        let e = err.max(ERR_FLOOR);
+        let mut ratio = SAFETY * e.powf(-b1 * self.inv_k);
+        if b2 != 0.0 {
+            ratio *= self.err_prev.powf(-b2 * self.inv_k);
+        }
+        if a2 != 0.0 && self.h_prev > 0.0 {
+            ratio *= (h_try / self.h_prev).powf(-a2);
+        }
+        let mut ratio = ratio.clamp(FAC_MIN, self.kind.fac_max());
+        if self.rejected_last {
+            ratio = ratio.min(1.0);
+        }
+        self.err_prev = e;
+        self.h_prev = h_try;
+        self.rejected_last = false;
+        h_try * ratio
+    }
+
+    /// The step after a rejected step of size `h_try` with error `err` (non-finite: quarter).
+    pub fn reject(&mut self, h_try: f64, err: f64) -> f64 {
+        self.rejected_last = true;
+        if err.is_finite() {
+            h_try * (SAFETY * err.powf(-self.inv_k)).clamp(FAC_MIN, 1.0)
+        } else {
+            0.25 * h_try
+        }
+    }
+}
