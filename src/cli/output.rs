@@ -9,7 +9,7 @@ use vesicle_ks::scene::{Scene, Trajectory};
 /// The `vesicle run` document.
 pub fn run_document(scene: &Scene, traj: &Trajectory) -> serde_json::Value {
     let integrator = integrator_doc(&scene.method);
-    serde_json::json!({
+    let mut doc = serde_json::json!({
         "schema_version": SCHEMA_VERSION,
         "scene": scene.spec,
         "scene_hash": scene.spec.hash(),
@@ -20,7 +20,11 @@ pub fn run_document(scene: &Scene, traj: &Trajectory) -> serde_json::Value {
         "alpha": traj.alpha,
         "theta": traj.theta,
         "strobe": traj.strobe,
-    })
+    });
+    if !traj.events.is_empty() {
+        doc["events"] = serde_json::json!(traj.events);
+    }
+    doc
 }
 
 /// The `integrator` block of an output document.

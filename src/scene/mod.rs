@@ -19,7 +19,7 @@ pub use noise::{InitialKind, NoiseSetup, NoiseSpec};
 pub use registry::{ModelInfo, ModelVisitor, ShapeKind, MODELS};
 
 use crate::error::{IntegrateError, SceneError};
-use crate::integrate::{Method, Solution, Stats};
+use crate::integrate::{Direction, Event, EventKind, Method, Solution, Stats};
 use crate::model::{
     Deformable, EllipsoidFamily, FixedShape, PaperFitV09, ShapeFunctions, ShearProtocol,
     VectorField, Viscosities,
@@ -120,6 +120,64 @@ pub struct IntegratorSpec {
     pub max_steps: Option<u64>,
 }
 
+/// How output samples are produced (`"output": {"mode": "exact" | "dense"}`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OutputMode {
+    /// The integrator lands on every sample time (the default; goldens and verify).
+    #[default]
+    Exact,
+    /// Samples are evaluated on the integrator's dense output (one polynomial evaluation
+    /// each, not a step); stroboscopic samples stay exact landings.
+    Dense,
+}
+
+/// The `output` block.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Exact landings or dense output.
+    #[serde(default)]
+    pub mode: OutputMode,
+}
+
+/// Which built-in event function (`events[].kind`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EventKindSpec {
+    /// theta crosses `angle` (mod pi).
+    ThetaCrossing,
+    /// d alpha/dt = 0 (rising: minimum, falling: maximum).
+    AlphaExtremum,
+    /// d theta/dt = 0.
+    ThetaExtremum,
+    /// alpha falls to within `distance` of 0.
+    AlphaNearZero,
+    /// alpha rises to within `distance` of alpha_max.
+    AlphaNearMax,
+}
+
+/// One entry of the `events` list, e.g. `{"kind": "alpha_extremum", "direction": "falling"}`
+/// or `{"kind": "alpha_near_max", "distance": 1e-3, "terminal": true}`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EventSpec {
+    /// The event function.
+    pub kind: EventKindSpec,
+    /// Angle in radians (`theta_crossing`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angle: Option<f64>,
+    /// Distance (`alpha_near_zero`, `alpha_near_max`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub distance: Option<f64>,
+    /// Which crossings count (default: either; near-zero falling, near-max rising).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub direction: Option<Direction>,
+    /// Whether the first occurrence ends the run (default false).
+    #[serde(default)]
+    pub terminal: bool,
+}
+
 /// One experiment as written in a scene file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -143,6 +201,12 @@ pub struct SceneFile {
     /// Optional thermal noise (fixed shapes only; read by `vesicle distribution`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub noise: Option<NoiseSpec>,
+    /// Optional output mode (default exact landings).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub output: Option<OutputSpec>,
+    /// Optional events to locate (results in the trajectory's `events`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub events: Vec<EventSpec>,
 }
 
 /// The model a scene needs, built from its fields.
@@ -167,6 +231,10 @@ pub struct Scene {
     pub method: Method,
     /// The output times.
     pub times: Vec<f64>,
+    /// How samples are produced (from `output.mode`).
+    pub output: OutputMode,
+    /// The events to locate (from `events`).
+    pub events: Vec<Event>,
 }
 
 /// Samples at `t = n/f`.
@@ -193,8 +261,30 @@ pub struct Trajectory {
     pub theta: Vec<f64>,
     /// Stroboscopic samples at every whole period in `[0, end]`.
     pub strobe: Strobe,
+    /// Events found (empty unless the scene asks for events).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub events: Vec<EventHit>,
     /// Work statistics.
     pub stats: Stats,
+}
+
+/// An event found in a run.
+#[derive(Debug, Clone, Serialize)]
+pub struct EventHit {
+    /// Index into the scene's `events` list.
+    pub event: usize,
+    /// Its kind.
+    pub kind: EventKindSpec,
+    /// Time of the root.
+    pub t: f64,
+    /// alpha there.
+    pub alpha: f64,
+    /// theta there.
+    pub theta: f64,
+    /// The crossing's direction.
+    pub direction: Direction,
+    /// Whether it ended the run.
+    pub terminal: bool,
 }
 
 impl SceneFile {
@@ -246,6 +336,7 @@ impl Scene {
     /// Validates a parsed scene and builds its model and integrator.
     pub fn new(spec: SceneFile) -> Result<Self, SceneError> {
         let shape = validate::shape_functions(&spec.vesicle)?;
+        let alpha_max = shape.alpha_max();
         validate::validate(&spec, shape.alpha_max(), shape.alpha_rest())?;
         let viscosities = Viscosities {
             eta_in: spec.vesicle.eta_in,
@@ -266,11 +357,24 @@ impl Scene {
         };
         let method = validate::method(&spec.integrator)?;
         let times = output_times(spec.time.end, spec.time.samples);
+        let output = spec.output.unwrap_or_default().mode;
+        let events = scene_events(&spec.events, alpha_max)?;
+        if (output == OutputMode::Dense || !events.is_empty())
+            && !matches!(method, Method::Rk4(_) | Method::Explicit(_))
+        {
+            return Err(SceneError::invalid(
+                "integrator.method",
+                &spec.integrator.method,
+                "rk4 or dop853 for dense output and events",
+            ));
+        }
         Ok(Self {
             spec,
             model,
             method,
             times,
+            output,
+            events,
         })
     }
 
@@ -325,13 +429,23 @@ impl Scene {
                 model: &M,
                 y0: [f64; N],
             ) -> Self::Output {
-                run_model(
+                let shear = self.scene.spec.shear();
+                if self.scene.output == OutputMode::Exact && self.scene.events.is_empty() {
+                    return run_model(model, y0, self.method, &self.scene.times, &shear);
+                }
+                let mut traj = run_model_dense(
                     model,
                     y0,
                     self.method,
                     &self.scene.times,
-                    &self.scene.spec.shear(),
-                )
+                    &shear,
+                    self.scene.output,
+                    &self.scene.events,
+                )?;
+                for hit in &mut traj.events {
+                    hit.kind = self.scene.spec.events[hit.event].kind;
+                }
+                Ok(traj)
             }
         }
         self.visit(Run {
@@ -366,6 +480,48 @@ fn deformable_summary<S: ShapeFunctions>(m: &Deformable<S>) -> serde_json::Value
         "relaxation_coefficient": crate::model::relaxation_coefficient(m.viscosities, m.shape.reduced_volume()),
         "shear_coupling": crate::model::shear_coupling(m.viscosities),
     })
+}
+
+/// The library events of a scene's `events` list (`alpha_max` of the scene's shape).
+fn scene_events(specs: &[EventSpec], alpha_max: f64) -> Result<Vec<Event>, SceneError> {
+    specs
+        .iter()
+        .enumerate()
+        .map(|(i, e)| {
+            let need = |v: Option<f64>, name: &str, allowed: &str| {
+                v.filter(|x| x.is_finite()).ok_or_else(|| {
+                    SceneError::invalid(&format!("events[{i}].{name}"), &format!("{v:?}"), allowed)
+                })
+            };
+            let base = match e.kind {
+                EventKindSpec::ThetaCrossing => Event::new(EventKind::ThetaCrossing {
+                    angle: need(e.angle, "angle", "a finite angle in radians")?,
+                }),
+                EventKindSpec::AlphaExtremum => Event::new(EventKind::AlphaExtremum),
+                EventKindSpec::ThetaExtremum => Event::new(EventKind::ThetaExtremum),
+                EventKindSpec::AlphaNearZero | EventKindSpec::AlphaNearMax => {
+                    let d = need(e.distance, "distance", "0 < distance < alpha_max")?;
+                    if !(d > 0.0 && d < alpha_max) {
+                        return Err(SceneError::invalid(
+                            &format!("events[{i}].distance"),
+                            &d.to_string(),
+                            "0 < distance < alpha_max",
+                        ));
+                    }
+                    if e.kind == EventKindSpec::AlphaNearZero {
+                        Event::alpha_near_zero(d)
+                    } else {
+                        Event::alpha_near_max(alpha_max, d)
+                    }
+                }
+            };
+            Ok(Event {
+                direction: e.direction.unwrap_or(base.direction),
+                terminal: e.terminal,
+                ..base
+            })
+        })
+        .collect()
 }
 
 /// The shape functions a scene selected.
@@ -455,6 +611,7 @@ pub fn run_model<const N: usize, M: VectorField<N>>(
         alpha: vec![0.0; times.len()],
         theta: vec![0.0; times.len()],
         strobe: Strobe::default(),
+        events: Vec::new(),
         stats,
     };
     for (state, &(t, si, sj)) in y.iter().zip(&stops) {
@@ -469,6 +626,104 @@ pub fn run_model<const N: usize, M: VectorField<N>>(
             traj.strobe.alpha.push(alpha);
             traj.strobe.theta.push(theta);
         }
+    }
+    Ok(traj)
+}
+
+/// Runs one model with dense output and events: the integrator lands exactly on every
+/// stroboscopic time (and, in [`OutputMode::Exact`], on every output time); in
+/// [`OutputMode::Dense`] the other samples are evaluated on the dense solution. A terminal
+/// event ends the trajectory at the last sample before it.
+pub fn run_model_dense<const N: usize, M: VectorField<N>>(
+    model: &M,
+    y0: [f64; N],
+    method: &Method,
+    times: &[f64],
+    shear: &ShearProtocol,
+    mode: OutputMode,
+    events: &[Event],
+) -> Result<Trajectory, IntegrateError> {
+    let end = times.last().copied().unwrap_or(0.0);
+    let strobe_times = shear.stroboscopic_times(0.0, end);
+    let landing: &[f64] = if mode == OutputMode::Exact {
+        times
+    } else {
+        &[]
+    };
+    let mut stops = merge_stops(landing, &strobe_times);
+    if mode == OutputMode::Dense && stops.last().is_none_or(|s| s.0 < end) {
+        stops.push((end, None, None));
+    }
+    let stop_times: Vec<f64> = stops.iter().map(|s| s.0).collect();
+    let dense = method.integrate_dense(model, 0.0, y0, &stop_times, events)?;
+    let (_, t_reached) = dense.span();
+    let mut traj = Trajectory {
+        t: Vec::with_capacity(times.len()),
+        alpha: Vec::with_capacity(times.len()),
+        theta: Vec::with_capacity(times.len()),
+        strobe: Strobe::default(),
+        events: Vec::new(),
+        stats: dense.stats,
+    };
+    for (state, &(t, _, sj)) in dense.stop_y.iter().zip(&stops) {
+        if let Some(sj) = sj {
+            let (alpha, theta) = model.observe(state);
+            traj.strobe.n.push(strobe_times[sj].0);
+            traj.strobe.t.push(t);
+            traj.strobe.alpha.push(alpha);
+            traj.strobe.theta.push(theta);
+        }
+    }
+    let reached: Vec<f64> = times
+        .iter()
+        .copied()
+        .take_while(|&t| t <= t_reached)
+        .collect();
+    let states: Vec<[f64; N]> = match mode {
+        OutputMode::Exact => dense
+            .stop_y
+            .iter()
+            .zip(&stops)
+            .filter(|(_, s)| s.1.is_some())
+            .map(|(y, _)| *y)
+            .collect(),
+        OutputMode::Dense => {
+            let start = std::time::Instant::now();
+            let mut ys = dense.eval_many(&reached)?;
+            // Samples on a stroboscopic time (within merge_stops' relative 1e-12) take its
+            // exact landing.
+            for (y, s) in dense.stop_y.iter().zip(&stops) {
+                let Some(j) = s.2 else { continue };
+                let tn = strobe_times[j].1;
+                let k = reached.partition_point(|&t| t < tn - 1e-12 * tn.abs().max(1.0));
+                if reached
+                    .get(k)
+                    .is_some_and(|&t| (t - tn).abs() <= 1e-12 * t.abs().max(1.0))
+                {
+                    ys[k] = *y;
+                }
+            }
+            traj.stats.wall_seconds += start.elapsed().as_secs_f64();
+            ys
+        }
+    };
+    for (t, y) in reached.iter().zip(&states) {
+        let (alpha, theta) = model.observe(y);
+        traj.t.push(*t);
+        traj.alpha.push(alpha);
+        traj.theta.push(theta);
+    }
+    for r in &dense.events {
+        let (alpha, theta) = model.observe(&r.y);
+        traj.events.push(EventHit {
+            event: r.event,
+            kind: EventKindSpec::AlphaExtremum,
+            t: r.t,
+            alpha,
+            theta,
+            direction: r.direction,
+            terminal: events[r.event].terminal,
+        });
     }
     Ok(traj)
 }
