@@ -292,3 +292,30 @@ fn max_steps_bound_is_enforced() {
         .unwrap_err();
     assert!(err.to_string().contains("max_steps"), "{err}");
 }
+
+/// Issue 17's TT row (eta_in = 1, gamma_0 = 1, f = 0.1 from (0.325, 0), DOP853 at rtol 1e-9,
+/// atol 1e-11, end 1000, 201 samples): the elementary I-controller still reproduces the
+/// issue's measured baseline exactly (3799 steps, 1594 rejected, 64718 RHS evaluations), and
+/// the default PI controller rejects under 10 % of its attempts (measured 4.4 %) and spends
+/// fewer RHS evaluations at the same tolerance (measured 0.85x; 0.73x at equal error, see
+/// `examples/controller_compare.rs`). Counts are deterministic, so the bounds are exact.
+#[test]
+fn pi_controller_wastes_less_than_the_i_controller() {
+    use vesicle_ks::integrate::Controller;
+    let model = tt_model();
+    let times = output_times(1000.0, 201);
+    let shear = ShearProtocol::oscillatory(1.0, 0.1);
+    let run = |c| {
+        let m = Method::Explicit(Explicit::new(Pair::Dop853, 1e-9, 1e-11).with_controller(c));
+        run_model(&model, [0.325, 0.0], &m, &times, &shear)
+            .unwrap()
+            .stats
+    };
+    let i = run(Controller::I);
+    assert_eq!((i.steps, i.rejected, i.rhs_evals), (3799, 1594, 64718));
+    let pi = run(Controller::Pi);
+    assert_eq!(Controller::default(), Controller::Pi);
+    let rate = pi.rejected as f64 / (pi.steps + pi.rejected) as f64;
+    assert!(rate < 0.10, "rejection rate {rate}");
+    assert!(pi.rhs_evals < i.rhs_evals, "{pi:?} vs {i:?}");
+}

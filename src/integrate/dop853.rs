@@ -29,6 +29,9 @@
 //! The first four rows are the cubic Hermite interpolant of the step; `r5 ... r8` raise it to
 //! order 7 (local error O(h^8)), the same order as the propagated solution minus one.
 
+// The published coefficients are kept at their printed precision (the source of truth).
+#![allow(clippy::excessive_precision)]
+
 use super::dense::Segment;
 use super::explicit::{Attempt, EmbeddedPair, Stages};
 use super::{Kind, MethodInfo};
@@ -437,8 +440,8 @@ impl EmbeddedPair for Dop853 {
                     }
                 }
             }
-            for n in 0..N {
-                r[4 + m][n] *= h;
+            for v in r[4 + m].iter_mut() {
+                *v *= h;
             }
         }
         Some(Segment { t, h, r })

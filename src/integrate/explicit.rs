@@ -108,6 +108,7 @@ fn rms<const N: usize>(v: &[f64; N], y: &[f64; N], rtol: f64, atol: f64) -> f64 
 }
 
 /// Hairer's initial step estimate (*Solving ODEs I*, Sec. II.4, "starting step size").
+#[allow(clippy::too_many_arguments)]
 fn initial_step<const N: usize, M: VectorField<N>>(
     model: &M,
     t: f64,
@@ -211,7 +212,7 @@ where
             }
             let last = t + 1.01 * h >= stop;
             let h_try = if last { stop - t } else { h };
-            if !(h_try > 1e-14 * t.abs().max(1.0)) {
+            if h_try.is_nan() || h_try <= 1e-14 * t.abs().max(1.0) {
                 return Err(IntegrateError::StepSizeUnderflow {
                     t,
                     h: h_try,

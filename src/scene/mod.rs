@@ -490,7 +490,7 @@ fn scene_events(specs: &[EventSpec], alpha_max: f64) -> Result<Vec<Event>, Scene
         .map(|(i, e)| {
             let need = |v: Option<f64>, name: &str, allowed: &str| {
                 v.filter(|x| x.is_finite()).ok_or_else(|| {
-                    SceneError::invalid(&format!("events[{i}].{name}"), &format!("{v:?}"), allowed)
+                    SceneError::invalid(format!("events[{i}].{name}"), format!("{v:?}"), allowed)
                 })
             };
             let base = match e.kind {
@@ -503,8 +503,8 @@ fn scene_events(specs: &[EventSpec], alpha_max: f64) -> Result<Vec<Event>, Scene
                     let d = need(e.distance, "distance", "0 < distance < alpha_max")?;
                     if !(d > 0.0 && d < alpha_max) {
                         return Err(SceneError::invalid(
-                            &format!("events[{i}].distance"),
-                            &d.to_string(),
+                            format!("events[{i}].distance"),
+                            d.to_string(),
                             "0 < distance < alpha_max",
                         ));
                     }
