@@ -174,6 +174,18 @@ def main():
     check("(1, 1): second cycle ends in a fold near f = 0.11", len(ev) >= 1 and
           ev[0]["type"] == "fold" and 0.10 < ev[0]["param"] < 0.12,
           f"{[(e['type'], e['param']) for e in ev]}")
+    # 11. The second-cycle search (Newton on Q_1 from the scan grid) at (1, 1), f = 0.25
+    # finds exactly one stable odd-j cycle, the fixed point ys of check 5 (both Newton to
+    # 1e-10 or better on the same map: 1e-8 allowed), with P multipliers = DQ's squared.
+    cyc, f_found, tried = oscillatory.second_cycle_search(Params(eta=1.0, amplitude=1.0),
+                                                          [0.25])
+    ok = cyc is not None and f_found == 0.25 and tried[0]["stable"] == 1 and \
+        abs(cyc["state"][0] - ys[0]) < 1e-8 and \
+        abs((cyc["state"][1] - ys[1] + 0.5 * math.pi) % math.pi - 0.5 * math.pi) < 1e-8 and \
+        np.allclose(sorted(m[0] for m in cyc["multipliers"]),
+                    sorted(v * v for v in cyc["half_map_multipliers"]), rtol=1e-12)
+    check("second-cycle search at (1, 1), f = 0.25", ok,
+          f"{None if cyc is None else cyc['state']} vs {list(ys)}; tried {tried}")
     print(f"{len(FAILED)} failed; {time.time() - t0:.1f} s")
     return 1 if FAILED else 0
 

@@ -37,6 +37,9 @@ TOLERANCES = {
     "attractor_convergence_tol": 1e-8,
     "attractor_cluster_tol": 1e-4,
     "rotation_rtol": 1e-10,
+    "second_cycle_search": "Newton on Q_1 from 2 x 16 (alpha, theta) starts per f_from, "
+                           "tol 1e-10, abandoned at residual > 1e-2 after 10 iterations",
+    "sphere_alpha": oscillatory.SPHERE_ALPHA,
 }
 
 
@@ -64,14 +67,21 @@ def golden(spec: dict) -> dict:
     rotation_numbers, attractors; each a list of points, see tests/golden/analysis/spec.json)
     and return plain JSON-able results with the tolerances and library versions used.
 
-    bifurcations[i]: {amplitude, eta_in, mean, f_from, f_to, attractors_at_start, selection,
-      followed: {map: "Q"|"P", index: j (Q_j) or winding k (P), start_state, start_multipliers},
-      status: "destabilised"|"reached"|"lost"|"left_window"|"max_steps", lost_reason, steps,
+    bifurcations[i]: {amplitude, eta_in, mean, f_to, f_from_list (the start frequencies
+      to try, in order), f_from (the one where the second cycle was found, or null),
+      f_from_tried: [{frequency, odd_j_fixed_points, stable, unstable_half_map_multipliers}],
+      selection (the rule, with the number of Newton starts),
+      followed: {map: "Q", index: 1, start_state, start_half_map_multipliers,
+      start_multipliers (of P)}, status: "destabilised"|"reached"|"lost"|"left_window"|
+      "max_steps"|"no_second_cycle", reason (no_second_cycle: "no second cycle found at f =
+      [...]"), lost_reason ("cycle reaches the sphere (alpha_min -> 0)" when the cycle's
+      smallest alpha at the end is below 1e-3, else the corrector's message), and for a
+      lost branch corrector_message, end_alpha_min, lost_frequency (sphere case),
+      approach_alpha_min [[f, min alpha along the cycle]] over the last samples; steps,
       end: {frequency, state, stable}, events: [{type: "fold"|"pitchfork_of_P"|
-      "period_doubling"|"neimark_sacker"|"branch_point", frequency, state [alpha, theta (rad,
-      lifted)], map_multipliers [[re, im]] (of DQ_j or DP), P_multipliers [[re, im]], moduli,
-      stable (after the event), destabilising, stable_before}], first_destabilising: {type,
-      frequency} | null}
+      "branch_point", frequency, state [alpha, theta (rad, lifted)], map_multipliers
+      [[re, im]] (of DQ_1), P_multipliers [[re, im]], moduli, stable (after the event),
+      destabilising, stable_before}], first_destabilising: {type, frequency} | null}
     steady[i]: {shear, eta_B_rest_equals_1, tt_end_type: "hopf"|"saddle_node", eta_tt_end,
       hopf: {eta, state, trace, det, omega, period_2pi_over_omega, lyapunov_l1,
       lyapunov_l1_error, criticality} (Hopf case), tt_end_state (saddle-node case),
@@ -95,7 +105,8 @@ def golden(spec: dict) -> dict:
            "attractors": []}
     for b in spec.get("bifurcations", []):
         r = oscillatory.bifurcations(b["amplitude"], b["eta_in"], b.get("mean", 0.0),
-                                     b.get("f_from", 0.25), b.get("f_to", 0.005))
+                                     b.get("f_from", oscillatory.F_FROM_LIST),
+                                     b.get("f_to", 0.005))
         out["bifurcations"].append(r)
     for s in spec.get("steady", []):
         r = steady.steady(s["shear"])

@@ -29,41 +29,129 @@ def _p_multipliers(kind, dm):
     return [[float(v.real), float(v.imag)] for v in np.linalg.eigvals(dp)]
 
 
-def second_cycle(att):
-    """The "second limit cycle" of Sec. IV among the attractors at the start frequency: the
-    stable symmetric period-1 cycle whose reflection axis is theta = -pi/2 (mod pi), i.e.
-    odd reflection index j (the oscillation between -theta_0 and theta_0 - pi). Fallback if
-    there is none: the stable period-1 attractor with the smallest basin when there are
-    two or more (rule recorded in the result); None if only one attractor."""
-    cands = [a for a in att["attractors"]
-             if a["period"] == 1 and a["stable"] and a.get("symmetric")
-             and a["reflection_index"] % 2 == 1]
-    if cands:
-        return max(cands, key=lambda a: a["n_starts"]), "symmetric, axis -pi/2 (j odd)"
-    per1 = [a for a in att["attractors"] if a["period"] == 1 and a["stable"]]
-    if len(per1) >= 2:
-        return min(per1, key=lambda a: a["n_starts"]), "smallest basin (no odd-j cycle)"
-    return None, "only one attractor"
+F_FROM_LIST = (0.25, 0.4, 0.6, 1.0, 1.6, 2.5)
+SPHERE_ALPHA = 1e-3  # a lost branch whose cycle dips below this alpha "reaches the sphere"
 
 
-def bifurcations(amplitude, eta, mean=0.0, f_from=0.25, f_to=0.003, starts=None,
-                 max_periods=400):
-    """Follow the second limit cycle from f_from towards f_to and list its events."""
+def scan_starts(n_alpha=2, n_theta=16, alpha_range=(0.25, 0.33)):
+    """Newton starts for the symmetric-cycle search: n_alpha values of alpha times n_theta
+    angles uniform in [-pi, 0) (one period of the shape symmetry; Q_1's fixed points with
+    theta outside it are pi-shifts of fixed points of Q_{1 +- 2}, i.e. other lifts)."""
+    al = np.linspace(*alpha_range, n_alpha)
+    th = -math.pi + math.pi * (np.arange(n_theta) + 0.5) / n_theta
+    a, t = np.meshgrid(al, th, indexing="ij")
+    return np.column_stack([a.ravel(), t.ravel()])
+
+
+def _scan_newton(prob, y0, lam, tol=1e-10, max_iter=25, max_step=0.1):
+    """Damped Newton for the scan, abandoned early when it is clearly not converging
+    (residual above 1e-2 after 10 iterations): a failed start costs few map evaluations.
+    Returns (y, DM, iterations) or None."""
+    y = np.array(y0, dtype=float)
+    for it in range(1, max_iter + 1):
+        try:
+            g, gy, _, dm = prob(y, lam)
+            dy = -np.linalg.solve(gy, g)
+        except Exception:  # noqa: BLE001 - left the domain, singular Jacobian
+            return None
+        if it >= 10 and np.linalg.norm(g) > 1e-2:
+            return None
+        n = np.linalg.norm(dy)
+        if n > max_step:
+            dy *= max_step / n
+        y = y + dy
+        if n < tol:
+            try:
+                g, gy, _, dm = prob(y, lam)
+            except Exception:  # noqa: BLE001
+                return None
+            return y, dm, it
+    return None
+
+
+def symmetric_cycles(p, f, j=1, starts=None):
+    """Fixed points of the half-map Q_j at frequency f (gamma_m = 0) by Newton from `starts`
+    (default `scan_starts()`), deduplicated modulo pi in theta (tolerance 1e-6). Each:
+    state (theta lifted as Newton left it), theta_mod_pi, half_map_multipliers (real,
+    ascending), P multipliers (= squares), moduli, stable (as a cycle of P), n_newton_starts
+    (starts that converged to it: a Newton basin, not a dynamical one)."""
+    prob = vesicle_problem(maps.FixedPointMap(p, "Q", j))
+    lam = math.log(f)
+    found = []
+    for y0 in (scan_starts() if starts is None else starts):
+        r = _scan_newton(prob, y0, lam)
+        if r is None:
+            continue
+        y, dm, _ = r
+        w = float((y[1] + 0.5 * math.pi) % math.pi - 0.5 * math.pi)
+        for c in found:
+            dth = (w - c["theta_mod_pi"] + 0.5 * math.pi) % math.pi - 0.5 * math.pi
+            if abs(c["state"][0] - y[0]) < 1e-6 and abs(dth) < 1e-6:
+                c["n_newton_starts"] += 1
+                break
+        else:
+            mq = np.linalg.eigvals(dm)
+            mp = mq * mq
+            found.append({
+                "reflection_index": j, "state": [float(y[0]), float(y[1])],
+                "theta_mod_pi": w,
+                "half_map_multipliers": [float(v) for v in sorted(mq.real)],
+                "multipliers": [[float(v.real), float(v.imag)] for v in mp],
+                "moduli": [float(abs(v)) for v in mp],
+                "stable": bool(np.max(np.abs(mq)) < 1.0),
+                "n_newton_starts": 1,
+            })
+    return found
+
+
+def second_cycle_search(p, f_list=F_FROM_LIST, starts=None):
+    """The "second limit cycle" of Sec. IV: the stable symmetric period-1 cycle of P whose
+    reflection axis is theta = -pi/2 (mod pi), i.e. a stable fixed point of the half-map
+    Q_1 (odd reflection index; the oscillation between -theta_0 and theta_0 - pi). The
+    frequencies of f_list are tried in order; at the first one where Q_1 has a stable fixed
+    point it is taken (the one with most Newton starts if several). Returns (cycle or None,
+    f_from or None, tried: [{frequency, odd_j_fixed_points, stable}])."""
+    tried = []
+    for f in f_list:
+        cyc = symmetric_cycles(p, f, 1, starts)
+        stable = [c for c in cyc if c["stable"]]
+        tried.append({"frequency": f, "odd_j_fixed_points": len(cyc),
+                      "stable": len(stable),
+                      "unstable_half_map_multipliers": [c["half_map_multipliers"]
+                                                        for c in cyc if not c["stable"]]})
+        if stable:
+            return max(stable, key=lambda c: c["n_newton_starts"]), f, tried
+    return None, None, tried
+
+
+def bifurcations(amplitude, eta, mean=0.0, f_from=F_FROM_LIST, f_to=0.005, starts=None,
+                 sphere_samples=8):
+    """Follow the second limit cycle from the first frequency of f_from (a number or a
+    list) where it exists towards f_to and list its events."""
     p = Params(eta=eta, mean=mean, amplitude=amplitude)
-    att = attractors.find_attractors(p, f_from, starts=starts if starts is not None
-                                     else attractors.grid(3, 16), max_periods=max_periods)
-    cyc, rule = second_cycle(att)
-    out = {"amplitude": amplitude, "eta_in": eta, "mean": mean, "f_from": f_from,
-           "f_to": f_to, "attractors_at_start": att["n_attractors"], "selection": rule}
-    if cyc is None:
-        out.update(status="no_second_cycle", events=[], first_destabilising=None)
+    f_list = [float(f_from)] if np.isscalar(f_from) else [float(v) for v in f_from]
+    out = {"amplitude": amplitude, "eta_in": eta, "mean": mean, "f_to": f_to,
+           "f_from_list": f_list}
+    if mean != 0.0:
+        out.update(status="no_second_cycle", f_from=None, f_from_tried=[],
+                   reason="the second cycle is defined by the half-period symmetry, which "
+                          "needs gamma_m = 0", events=[], first_destabilising=None)
         return out
-    if cyc.get("symmetric") and mean == 0.0:
-        kind, index = "Q", cyc["reflection_index"]
-    else:
-        kind, index = "P", cyc["winding"]
+    n_starts = len(scan_starts() if starts is None else starts)
+    cyc, f0, tried = second_cycle_search(p, f_list, starts)
+    out["f_from"] = f0
+    out["f_from_tried"] = tried
+    out["selection"] = (f"stable fixed point of Q_1 (symmetric cycle, axis -pi/2), Newton "
+                        f"from {n_starts} starts (alpha x theta grid) at each f_from tried, "
+                        f"first f with one")
+    if cyc is None:
+        out.update(status="no_second_cycle",
+                   reason=f"no second cycle found at f = {f_list}", events=[],
+                   first_destabilising=None)
+        return out
+    kind, index = "Q", 1
     fmap = maps.FixedPointMap(p, kind, index)
-    res = continue_branch(vesicle_problem(fmap), np.array(cyc["state"]), math.log(f_from),
+    res = continue_branch(vesicle_problem(fmap), np.array(cyc["state"]), math.log(f0),
                           math.log(f_to), lam_to_param=math.exp,
                           stop_after_destabilised=True)
     events = []
@@ -72,17 +160,13 @@ def bifurcations(amplitude, eta, mean=0.0, f_from=0.25, f_to=0.003, starts=None,
         e["frequency"] = e.pop("param")
         e["map_multipliers"] = e.pop("multipliers")
         e["P_multipliers"] = _p_multipliers(kind, _jac_at(fmap, e))
-        if kind == "Q" and e["type"] == "period_doubling":
+        if e["type"] == "period_doubling":
             e["type"] = "pitchfork_of_P"  # DQ multiplier -1: symmetry-breaking pitchfork
         events.append(e)
     fd = res["first_destabilising_event"]
-    if res["status"] == "lost":
-        # Diagnose: a cycle that approaches the sphere (alpha -> 0, where the model is
-        # singular and theta jumps) cannot be continued in (alpha, theta).
-        out["end_alpha_min"] = cycle_alpha_min(p, res["end"]["param"], res["end"]["state"],
-                                               0.5 if kind == "Q" else 1.0)
     out.update(
         followed={"map": kind, "index": index, "start_state": cyc["state"],
+                  "start_half_map_multipliers": cyc["half_map_multipliers"],
                   "start_multipliers": cyc["multipliers"]},
         status=res["status"], lost_reason=res["lost_reason"], steps=res["steps"],
         end={"frequency": res["end"]["param"], "state": res["end"]["state"],
@@ -91,6 +175,20 @@ def bifurcations(amplitude, eta, mean=0.0, f_from=0.25, f_to=0.003, starts=None,
         first_destabilising=None if fd is None else {
             "type": events[fd]["type"], "frequency": events[fd]["frequency"]},
     )
+    if res["status"] == "lost":
+        # Diagnose: a cycle that approaches the sphere (alpha -> 0, where the model is
+        # singular and theta jumps) cannot be continued in (alpha, theta).
+        s_end = 0.5 if kind == "Q" else 1.0
+        approach = []
+        for lam, y, _ in res["samples"][-sphere_samples:]:
+            approach.append([math.exp(lam), cycle_alpha_min(p, math.exp(lam), y, s_end)])
+        out["end_alpha_min"] = cycle_alpha_min(p, res["end"]["param"], res["end"]["state"],
+                                               s_end)
+        out["approach_alpha_min"] = approach
+        out["corrector_message"] = res["lost_reason"]
+        if out["end_alpha_min"] < SPHERE_ALPHA:
+            out["lost_reason"] = "cycle reaches the sphere (alpha_min -> 0)"
+            out["lost_frequency"] = res["end"]["param"]
     return out
 
 
