@@ -1,0 +1,35 @@
+//! The Python package `vesicle_ks` (this crate is its extension module
+//! `vesicle_ks._vesicle_ks`; maturin builds it, see pyproject.toml and README.md).
+//!
+//! It exposes the kernel's scene-level API: [`scene::PyScene`] (a validated scene),
+//! [`batch::run`] and [`batch::run_many`] (integrate with the GIL released, a batch on a local
+//! rayon pool), [`trajectory::PyTrajectory`] (numpy arrays, picklable), the analyses of
+//! [`analyses`] (the CLI's JSON as Python objects), and the exception
+//! [`errors::IntegrationError`]. Every kernel error is mapped to a Python exception
+//! ([`errors`]); kernel panics are caught and raised as `RuntimeError`.
+
+mod analyses;
+mod batch;
+mod convert;
+mod errors;
+mod scene;
+mod trajectory;
+
+use pyo3::prelude::*;
+
+/// Native part of vesicle_ks; import `vesicle_ks` instead.
+#[pymodule]
+fn _vesicle_ks(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add(
+        "IntegrationError",
+        m.py().get_type::<errors::IntegrationError>(),
+    )?;
+    m.add_class::<scene::PyScene>()?;
+    m.add_class::<trajectory::PyTrajectory>()?;
+    m.add_function(wrap_pyfunction!(batch::run, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::run_many, m)?)?;
+    m.add_function(wrap_pyfunction!(analyses::steady, m)?)?;
+    m.add_function(wrap_pyfunction!(analyses::geometry, m)?)?;
+    Ok(())
+}
