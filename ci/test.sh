@@ -7,7 +7,9 @@
 #   3. the Python self-tests of the reference scripts (trajectories, and the independent
 #      analysis reference when present);
 #   4. every Rust test of every crate in one (release) profile with the pyo3 bridge, including
-#      the live SciPy/diffrax cross-check of the committed golden files and the doctests.
+#      the live SciPy/diffrax cross-check of the committed golden files and the doctests;
+#   5. the Python package `vesicle_ks` (crates/vesicle-py, built with maturin into .venv) and
+#      its pytest suite, which compares it with the `vesicle` binary to the last bit.
 # The default build (no libpython) is built too.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -22,3 +24,4 @@ if [[ -f reference/python/analysis_selftest.py ]]; then
 fi
 cargo build --release --locked --workspace
 cargo test --release --locked --workspace --features "$features"
+VESICLE_CLI="$PWD/target/release/vesicle" bash ci/test-py-package.sh
