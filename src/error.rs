@@ -94,15 +94,45 @@ impl SceneError {
     /// Shorthand for [`SceneError::Invalid`].
     pub fn invalid(
         field: impl Into<String>,
-        value: impl ToString,
+        value: impl FieldValue,
         allowed: impl Into<String>,
     ) -> Self {
         Self::Invalid {
             field: field.into(),
-            value: value.to_string(),
+            value: value.echo(),
             allowed: allowed.into(),
         }
     }
+}
+
+/// How a value is echoed in a message: numbers in their shortest round-trip form, with an
+/// exponent when large or small (`1e300`, `-1e-300`, not 300 digits), text as given.
+pub trait FieldValue {
+    /// The value as the message shows it.
+    fn echo(&self) -> String;
+}
+
+impl FieldValue for f64 {
+    fn echo(&self) -> String {
+        short(*self)
+    }
+}
+
+macro_rules! field_value_display {
+    ($($t:ty),*) => {$(
+        impl FieldValue for $t {
+            fn echo(&self) -> String {
+                self.to_string()
+            }
+        }
+    )*};
+}
+field_value_display!(&str, String, u64, usize, u32, i32, i64);
+
+/// The shortest form of `v` that reads back as `v`: Rust's `{:?}` (exponent below 1e-4 and
+/// from 1e16 on), so `1e300` is echoed as `1e300` and `0.5` as `0.5`.
+pub fn short(v: f64) -> String {
+    format!("{v:?}")
 }
 
 /// Every failure of the kernel, one variant per layer: what a downstream tool matches on when

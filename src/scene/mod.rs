@@ -29,6 +29,9 @@ use std::path::Path;
 
 /// Largest number of output samples a scene may request.
 pub const MAX_SAMPLES: usize = 10_000_000;
+/// Largest scene file, in bytes (1 MiB): a scene is a few hundred bytes, so this only
+/// stops a wrong path (`/dev/zero`, a trajectory file) from being read into memory.
+pub const MAX_SCENE_BYTES: u64 = 1 << 20;
 /// Largest end time a scene may request.
 pub const MAX_END_TIME: f64 = 1e7;
 
@@ -198,28 +201,76 @@ pub struct Trajectory {
 
 impl SceneFile {
     /// Parses a scene from JSON text; `source_name` is used in messages.
+    ///
+    /// Strict: the text is exactly one JSON object (a leading UTF-8 byte-order mark and
+    /// surrounding whitespace are allowed); an array, a comment or anything after the object
+    /// (a second document, garbage) is a [`SceneError::Schema`] naming what was found.
     pub fn parse(text: &str, source_name: &str) -> Result<Self, SceneError> {
+        let schema = |message: String| SceneError::Schema {
+            source_name: source_name.into(),
+            message,
+        };
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        match text.trim_start().chars().next() {
+            Some('{') => {}
+            Some('/') | Some('#') => {
+                return Err(schema(
+                    "JSON has no comments: remove the comment lines".into(),
+                ))
+            }
+            Some('[') => {
+                return Err(schema(
+                    "a scene is one JSON object {...}, not an array".into(),
+                ))
+            }
+            None => {
+                return Err(schema(
+                    "the file is empty: a scene is one JSON object {...}".into(),
+                ))
+            }
+            Some(_) => {
+                return Err(schema(
+                    "a scene is one JSON object {...}; the text does not start with `{`".into(),
+                ))
+            }
+        }
         let de = &mut serde_json::Deserializer::from_str(text);
-        serde_path_to_error::deserialize(de).map_err(|e| {
+        let spec: Self = serde_path_to_error::deserialize(&mut *de).map_err(|e| {
             let path = e.path().to_string();
             let message = if path == "." {
                 e.inner().to_string()
             } else {
                 format!("field `{path}`: {}", e.inner())
             };
-            SceneError::Schema {
-                source_name: source_name.into(),
-                message,
-            }
-        })
+            schema(message)
+        })?;
+        de.end().map_err(|e| {
+            schema(format!(
+                "content after the scene object ({e}): a scene file holds exactly one JSON object"
+            ))
+        })?;
+        Ok(spec)
     }
 
-    /// Reads and parses a scene file.
+    /// Reads and parses a scene file of at most [`MAX_SCENE_BYTES`]: a larger input (or an
+    /// endless one such as `/dev/zero`) fails after reading one byte past the cap.
     pub fn read(path: &Path) -> Result<Self, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError::Io {
+        use std::io::Read;
+        let io = |message: String| SceneError::Io {
             path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+            message,
+        };
+        let file = std::fs::File::open(path).map_err(|e| io(e.to_string()))?;
+        let mut bytes = Vec::new();
+        file.take(MAX_SCENE_BYTES + 1)
+            .read_to_end(&mut bytes)
+            .map_err(|e| io(e.to_string()))?;
+        if bytes.len() as u64 > MAX_SCENE_BYTES {
+            return Err(io(format!(
+                "larger than the cap on scene files, {MAX_SCENE_BYTES} bytes (1 MiB)"
+            )));
+        }
+        let text = String::from_utf8(bytes).map_err(|e| io(format!("not UTF-8 text ({e})")))?;
         Self::parse(&text, &path.display().to_string())
     }
 

@@ -2,7 +2,8 @@
 //!
 //! The cross-validation harness of the [`vesicle_ks`] kernel: golden files and the
 //! `vesicle verify` table ([`verify`]), the work-precision and noise benchmarks ([`bench`]),
-//! the scene hash ([`provenance`]), progress bars ([`progress`]) and, with the `reference`
+//! the scene hash ([`provenance`]), progress bars ([`progress`]), atomic output files
+//! ([`output`]) and, with the `reference`
 //! feature, the pyo3 bridge to the SciPy/diffrax reference scripts ([`reference`]).
 //!
 //! The harness depends on the kernel, never the other way. Repository paths (golden files,
@@ -11,6 +12,7 @@
 #![warn(missing_docs)]
 
 pub mod bench;
+pub mod output;
 pub mod progress;
 pub mod provenance;
 #[cfg(feature = "reference")]

@@ -144,11 +144,10 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
     } else {
         "work-precision"
     };
-    std::fs::write(
-        opts.out.join(format!("{stem}.json")),
-        serde_json::to_string_pretty(&doc).expect("json") + "\n",
-    )
-    .map_err(|e| Failure::io(e.to_string()))?;
+    super::output::write_file(
+        &opts.out.join(format!("{stem}.json")),
+        (serde_json::to_string_pretty(&doc).expect("json") + "\n").as_bytes(),
+    )?;
     let mut md = format!("# Work-precision benchmark{}\n\nMachine: {}\n\nError: max over 200 evenly spaced times of |alpha - ref|, |theta - ref| (reference: SciPy DOP853 at rtol 1e-13, checked against diffrax Dopri8). Time: minimum wall time of repeats after a warm-up; `time / ours` > 1 means ours is faster.\n", if opts.quick { " (quick)" } else { "" }, machine["description"].as_str().unwrap_or("?"));
     md += &bench::summary(&rows, &names);
     md += "\n## Overhead of our explicit methods (wall time / (RHS evaluations x one RHS))\n\n| scene | solver | setting | ratio | ns per RHS |\n|---|---|---|---|---|\n";
@@ -170,21 +169,18 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
         "\n## Batch: {n} initial angles of the TT scene at rtol 1e-8\n\n```json\n{}\n```\n",
         serde_json::to_string_pretty(&batch).expect("json")
     );
-    std::fs::write(opts.out.join(format!("{stem}.md")), &md)
-        .map_err(|e| Failure::io(e.to_string()))?;
+    super::output::write_file(&opts.out.join(format!("{stem}.md")), md.as_bytes())?;
     let mut fig = bench::plot(&rows, &names);
     // The figure writes NAME.json with its plot data: keep it apart from the results JSON.
     fig.name = format!("{stem}-plot");
-    fig.write(&opts.out)
-        .map_err(|e| Failure::io(e.to_string()))?;
+    super::figures::write_figure(&fig, &opts.out)?;
     // Quick mode checks that the ratios were computed for every library that ran.
     if opts.quick && !md.contains("| vesicle-ks |") {
         return Err(Failure::io(
             "quick benchmark computed no row for vesicle-ks".to_string(),
         ));
     }
-    print!("{md}");
-    Ok(())
+    super::output::write_stdout(&md)
 }
 
 fn machine() -> serde_json::Value {

@@ -4,8 +4,9 @@ use super::analysis::progress;
 use super::Failure;
 use crate::figures::{build, BuildError, Claim, FIGURES};
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
+use vesicle_harness::output::note;
 
 fn one(name: &str, dir: &Path, quick: bool) -> Result<(Vec<Claim>, f64, Vec<String>), Failure> {
     let start = Instant::now();
@@ -21,7 +22,7 @@ fn one(name: &str, dir: &Path, quick: bool) -> Result<(Vec<Claim>, f64, Vec<Stri
             message: e.to_string(),
         },
     })?;
-    let paths = fig.write(dir).map_err(|e| Failure::io(e.to_string()))?;
+    let paths = write_figure(&fig, dir)?;
     Ok((
         claims,
         start.elapsed().as_secs_f64(),
@@ -29,8 +30,37 @@ fn one(name: &str, dir: &Path, quick: bool) -> Result<(Vec<Claim>, f64, Vec<Stri
     ))
 }
 
+/// `--out` of `figure` and `reproduce` is a folder: an existing path that is not one is an
+/// input error naming it (exit 2), found before any work.
+pub fn check_folder(out: &Path) -> Result<(), Failure> {
+    match std::fs::metadata(out) {
+        Ok(m) if !m.is_dir() => Err(Failure::invalid(format!(
+            "--out {} exists and is not a folder: figures are written as NAME.png, NAME.svg and NAME.json into a folder",
+            out.display()
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// Renders `fig` into a staging folder inside `dir`, then moves each file into place with
+/// the rules of [`vesicle_harness::output`] (atomic replace; never a half-written figure).
+pub fn write_figure(fig: &vesicle_plot::Figure, dir: &Path) -> Result<Vec<PathBuf>, Failure> {
+    let staging = vesicle_harness::output::staging_dir(dir)?;
+    let staged = fig
+        .write(staging.path())
+        .map_err(|e| Failure::io(format!("{e} (in {})", dir.display())))?;
+    let mut paths = Vec::with_capacity(staged.len());
+    for s in staged {
+        let dest = dir.join(s.file_name().expect("figure files have names"));
+        vesicle_harness::output::place_file(&s, &dest)?;
+        paths.push(dest);
+    }
+    Ok(paths)
+}
+
 /// `vesicle figure NAME --out DIR [--quick]`.
 pub fn figure(name: &str, out: &Path, quick: bool) -> Result<(), Failure> {
+    check_folder(out)?;
     let (claims, secs, paths) = one(name, out, quick)?;
     let doc =
         serde_json::json!({"figure": name, "files": paths, "seconds": secs, "claims": claims});
@@ -50,7 +80,7 @@ pub fn reproduce(out: &Path) -> Result<(), Failure> {
         // at the end, with everything computed so far written
         match one(name, out, false) {
             Ok((claims, secs, _)) => {
-                eprintln!("figure {name}: {secs:.1} s");
+                note(&format!("figure {name}: {secs:.1} s"));
                 let _ = writeln!(timing, "| {name} | {what} | {secs:.1} |");
                 let _ = writeln!(
                     report,
@@ -59,7 +89,7 @@ pub fn reproduce(out: &Path) -> Result<(), Failure> {
                 all.extend(claims.into_iter().map(|c| (name.to_string(), c)));
             }
             Err(e) => {
-                eprintln!("figure {name} failed: {}", e.message);
+                note(&format!("figure {name} failed: {}", e.message));
                 let _ = writeln!(timing, "| {name} | {what} | failed |");
                 let _ = writeln!(
                     report,
@@ -87,19 +117,19 @@ pub fn reproduce(out: &Path) -> Result<(), Failure> {
     }
     let agree = all.iter().filter(|c| c.1.agree).count();
     let _ = writeln!(report, "\n{agree} of {} claims agree.\n\n## Timing\n\n| fig | content | seconds |\n|---|---|---|\n{timing}\nTotal: {total:.1} s on {} threads.", all.len(), rayon::current_num_threads());
-    std::fs::write(out.join("report.md"), report)
-        .map_err(|e| Failure::io(format!("cannot write report.md: {e}")))?;
+    super::output::write_file(&out.join("report.md"), report.as_bytes())?;
     let claims: Vec<&Claim> = all.iter().map(|c| &c.1).collect();
-    std::fs::write(
-        out.join("claims.json"),
-        serde_json::to_string_pretty(&claims).unwrap_or_default(),
-    )
-    .map_err(|e| Failure::io(e.to_string()))?;
-    eprintln!(
+    super::output::write_file(
+        &out.join("claims.json"),
+        serde_json::to_string_pretty(&claims)
+            .unwrap_or_default()
+            .as_bytes(),
+    )?;
+    note(&format!(
         "wrote {} ({agree}/{} claims agree) in {total:.1} s",
         out.join("report.md").display(),
         all.len()
-    );
+    ));
     if failed.is_empty() {
         Ok(())
     } else {

@@ -7,7 +7,7 @@ mod distribution;
 mod figures;
 mod output;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::path::PathBuf;
 use vesicle_ks::analysis::steady;
 use vesicle_ks::error::{IntegrateError, SceneError};
@@ -236,6 +236,28 @@ impl From<IntegrateError> for Failure {
     }
 }
 
+impl From<vesicle_harness::output::OutputError> for Failure {
+    fn from(e: vesicle_harness::output::OutputError) -> Self {
+        use vesicle_harness::output::OutputError;
+        let code = match e {
+            OutputError::Refused { .. } => 2,
+            OutputError::Io { .. } => 1,
+        };
+        Failure {
+            code,
+            message: e.to_string(),
+        }
+    }
+}
+
+/// A golden directory or file that is missing, corrupt, tampered with or stale is invalid
+/// input (exit 2); rows that fail the comparison are exit 1.
+impl From<vesicle_harness::verify::golden::GoldenError> for Failure {
+    fn from(e: vesicle_harness::verify::golden::GoldenError) -> Self {
+        Failure::invalid(e.to_string())
+    }
+}
+
 impl Failure {
     fn invalid(message: impl Into<String>) -> Self {
         Failure {
@@ -251,20 +273,42 @@ impl Failure {
     }
 }
 
+/// Every option that takes a value also takes a negative number, so `--amplitude -1` reaches
+/// the option's own range check (one message style for every numeric flag) instead of
+/// clap's "unexpected argument '-1'".
+fn negative_numbers(cmd: clap::Command) -> clap::Command {
+    cmd.mut_args(|a| {
+        if a.get_action().takes_values() {
+            a.allow_negative_numbers(true)
+        } else {
+            a
+        }
+    })
+    .mut_subcommands(negative_numbers)
+}
+
 /// Parses the command line, runs it, and returns the exit code.
 pub fn main() -> i32 {
-    let cli = match Cli::try_parse() {
+    vesicle_harness::output::install_signal_cleanup();
+    let parsed = negative_numbers(Cli::command())
+        .try_get_matches()
+        .and_then(|m| Cli::from_arg_matches(&m));
+    let cli = match parsed {
         Ok(cli) => cli,
         Err(e) => {
             let code = if e.use_stderr() { 2 } else { 0 };
-            let _ = e.print();
+            // Help on a closed stdout is still a failure to do what was asked.
+            let code = match (e.print(), code) {
+                (Err(_), 0) => 1,
+                _ => code,
+            };
             return code;
         }
     };
     match dispatch(cli.command) {
         Ok(()) => 0,
         Err(f) => {
-            eprintln!("error: {}", f.message);
+            vesicle_harness::output::note(&format!("error: {}", f.message));
             f.code
         }
     }
@@ -280,7 +324,7 @@ fn regenerate(scenes: Vec<PathBuf>, golden: Option<PathBuf>) -> Result<(), Failu
             other => Failure::io(other.to_string()),
         })?;
     for p in written {
-        eprintln!("wrote {}", p.display());
+        vesicle_harness::output::note(&format!("wrote {}", p.display()));
     }
     Ok(())
 }
@@ -309,17 +353,16 @@ fn bench_noise(trajectories: usize, periods: usize, out: &std::path::Path) -> Re
     })
     .map_err(|message| Failure { code: 1, message })?;
     let md = r.markdown();
-    print!("{md}");
+    output::write_stdout(&md)?;
     std::fs::create_dir_all(out)
         .map_err(|e| Failure::io(format!("cannot create {}: {e}", out.display())))?;
-    std::fs::write(out.join("noise.md"), &md)
-        .and_then(|_| {
-            std::fs::write(
-                out.join("noise.json"),
-                serde_json::to_string_pretty(&r).unwrap_or_default(),
-            )
-        })
-        .map_err(|e| Failure::io(format!("cannot write into {}: {e}", out.display())))
+    output::write_file(&out.join("noise.md"), md.as_bytes())?;
+    output::write_file(
+        &out.join("noise.json"),
+        serde_json::to_string_pretty(&r)
+            .unwrap_or_default()
+            .as_bytes(),
+    )
 }
 
 #[cfg(not(feature = "reference"))]
@@ -337,6 +380,7 @@ fn dispatch(command: Command) -> Result<(), Failure> {
             atol,
             out,
         } => {
+            output::check_out(out.as_deref())?;
             let mut spec = SceneFile::read(&scene)?;
             if let Some(m) = integrator {
                 if m != spec.integrator.method {
@@ -385,8 +429,7 @@ fn dispatch(command: Command) -> Result<(), Failure> {
         Command::Verify { json, golden } => {
             let dir = golden.unwrap_or_else(vesicle_harness::verify::golden::default_dir);
             let rows =
-                vesicle_harness::verify::verify(&dir, &vesicle_harness::verify::verify_methods())
-                    .map_err(|e| Failure::io(e.to_string()))?;
+                vesicle_harness::verify::verify(&dir, &vesicle_harness::verify::verify_methods())?;
             let failed = rows.iter().filter(|r| !r.outcome.ok()).count();
             if json {
                 output::write_json(
@@ -394,8 +437,12 @@ fn dispatch(command: Command) -> Result<(), Failure> {
                     None,
                 )?;
             } else {
-                print!("{}", vesicle_harness::verify::markdown(&rows));
-                println!("\n{} rows, {} failed", rows.len(), failed);
+                output::write_stdout(&format!(
+                    "{}\n{} rows, {} failed\n",
+                    vesicle_harness::verify::markdown(&rows),
+                    rows.len(),
+                    failed
+                ))?;
             }
             if failed > 0 {
                 return Err(Failure::io(format!("{failed} verify rows failed")));
@@ -444,6 +491,7 @@ fn dispatch(command: Command) -> Result<(), Failure> {
         }
         Command::Figure { name, out, quick } => figures::figure(&name, &out, quick),
         Command::Reproduce { out } => {
+            figures::check_folder(&out)?;
             std::fs::create_dir_all(&out)
                 .map_err(|e| Failure::io(format!("cannot create {}: {e}", out.display())))?;
             figures::reproduce(&out)

@@ -1,7 +1,6 @@
 //! JSON documents written by the CLI, and atomic file output.
 
 use super::{Failure, SCHEMA_VERSION};
-use std::io::Write;
 use std::path::Path;
 use vesicle_harness::provenance::SceneHash;
 use vesicle_ks::integrate::Method;
@@ -39,20 +38,31 @@ pub fn integrator_doc(method: &Method) -> serde_json::Value {
     }
 }
 
-/// Writes `doc` to stdout, or to `path` through a temporary file renamed into place, so a
-/// failed run never clobbers an existing result.
+/// Writes `doc` (one line) to stdout, or to `path` by [`vesicle_harness::output::write_file`]:
+/// a regular file is replaced atomically (unique temporary file, fsync, rename), a device or
+/// FIFO is written through, anything else is refused (exit 2); a write error is exit 1.
 pub fn write_json(doc: &serde_json::Value, path: Option<&Path>) -> Result<(), Failure> {
-    let text = serde_json::to_string(doc).expect("JSON values always serialise");
+    let text = serde_json::to_string(doc).expect("JSON values always serialise") + "\n";
     match path {
-        None => {
-            let mut out = std::io::stdout().lock();
-            writeln!(out, "{text}").map_err(|e| Failure::io(format!("cannot write to stdout: {e}")))
-        }
-        Some(path) => {
-            let tmp = path.with_extension("json.partial");
-            std::fs::write(&tmp, text + "\n")
-                .and_then(|_| std::fs::rename(&tmp, path))
-                .map_err(|e| Failure::io(format!("cannot write {}: {e}", path.display())))
-        }
+        None => write_stdout(&text),
+        Some(path) => write_file(path, text.as_bytes()),
+    }
+}
+
+/// Writes text to stdout; a closed stdout or a failed write is exit 1.
+pub fn write_stdout(text: &str) -> Result<(), Failure> {
+    vesicle_harness::output::write_stdout(text).map_err(Failure::from)
+}
+
+/// Writes a file (see [`write_json`]).
+pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
+    vesicle_harness::output::write_file(path, bytes).map_err(Failure::from)
+}
+
+/// Checks before any work that `--out` names something we write to (exit 2 if not).
+pub fn check_out(path: Option<&Path>) -> Result<(), Failure> {
+    match path {
+        Some(p) => vesicle_harness::output::check_destination(p).map_err(Failure::from),
+        None => Ok(()),
     }
 }

@@ -129,10 +129,7 @@ pub fn regenerate_one(dir: &Path, scene_file: &Path) -> Result<PathBuf, Referenc
         }
     }
     let path = golden::golden_path(dir, scene_file);
-    let tmp = path.with_extension("json.partial");
-    std::fs::write(&tmp, g.to_text())
-        .and_then(|_| std::fs::rename(&tmp, &path))
-        .map_err(|e| regen(format!("cannot write {}: {e}", path.display())))?;
+    crate::output::write_file(&path, g.to_text().as_bytes()).map_err(|e| regen(e.to_string()))?;
     Ok(path)
 }
 
