@@ -135,11 +135,20 @@ fn a_corrupted_golden_file_fails_naming_it() {
         err.path.ends_with("steady-tt.json") && err.message.contains("corrupt"),
         "{err}"
     );
-    // A value edited by hand: the data no longer match, so the verify row fails.
-    std::fs::write(&path, &text).unwrap();
+    // A value edited by hand: the content hash no longer matches.
     let mut g: serde_json::Value = serde_json::from_str(&text).unwrap();
     g["theta"][50] = serde_json::json!(g["theta"][50].as_f64().unwrap() + 1e-4);
     std::fs::write(&path, serde_json::to_string(&g).unwrap()).unwrap();
+    let err = verify::load_all(&dir).unwrap_err();
+    assert!(
+        err.path.ends_with("steady-tt.json") && err.message.contains("content_hash"),
+        "{err}"
+    );
+    // The same edit with the hash recomputed (the hash is a check, not a signature): the
+    // data no longer match, so the verify row fails.
+    let mut g: golden::Golden = serde_json::from_value(g).unwrap();
+    g.content_hash = g.compute_content_hash();
+    std::fs::write(&path, g.to_text()).unwrap();
     let pairs = verify::load_all(&dir).unwrap();
     let (scene, g) = pairs.iter().find(|(_, g)| g.name == "steady-tt").unwrap();
     for m in verify::verify_methods() {
@@ -160,4 +169,72 @@ fn a_corrupted_golden_file_fails_naming_it() {
         err.path.ends_with("steady-tt.json") && err.message.contains("scene_hash"),
         "{err}"
     );
+}
+
+/// Issue 13: a golden whose data were shifted by 1e-3 and whose stored agreement bound was
+/// set to 1e300 (content hash recomputed, so only the budget stands in the way) must fail:
+/// the budget is derived from the provenance, and the stored bound is checked against it.
+#[test]
+fn a_tampered_bound_cannot_widen_the_budget() {
+    let dir = temp("tampered-bound");
+    copy_golden(&dir);
+    let path = dir.join("tt-f0.1.json");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut g: golden::Golden = serde_json::from_str(&text).unwrap();
+    let honest = g.reference_budget().unwrap();
+    assert!(honest < 1e-8, "{honest}");
+    for v in g.alpha.iter_mut().chain(&mut g.strobe.alpha) {
+        *v += 1e-3;
+    }
+    g.agreement.bound = 1e300;
+    g.content_hash = g.compute_content_hash();
+    std::fs::write(&path, g.to_text()).unwrap();
+    let err = verify::verify(&dir, &verify::verify_methods()).unwrap_err();
+    assert!(
+        err.path.ends_with("tt-f0.1.json")
+            && err.message.contains("bound")
+            && err.message.contains("never trusted"),
+        "{err}"
+    );
+    // Whatever was stored, the rows are judged on the recomputed budget and fail.
+    let scene_file = dir.join("scenes").join("tt-f0.1.json");
+    let spec = vesicle_ks::scene::SceneFile::read(&scene_file).unwrap();
+    let mut scene = vesicle_ks::scene::Scene::new(spec).unwrap();
+    scene.times = g.t.clone();
+    for m in verify::verify_methods() {
+        let row = verify::verify_row(&scene, &g, &m);
+        assert_eq!(row.outcome, Outcome::Fail, "{}", row.integrator);
+        assert!(row.budget.unwrap() < 1e-3, "{:?}", row.budget);
+    }
+}
+
+/// A golden whose content hash does not match its content (any byte of data or metadata
+/// edited) is an error naming the file; so is one without a hash.
+#[test]
+fn a_content_hash_mismatch_is_an_error() {
+    let dir = temp("hash");
+    copy_golden(&dir);
+    let path = dir.join("rigid-f0.1.json");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let g: golden::Golden = serde_json::from_str(&text).unwrap();
+    assert_eq!(g.content_hash, g.compute_content_hash());
+    // Metadata: a library version.
+    let edited = text.replacen("\"scipy\": \"", "\"scipy\": \"9", 1);
+    assert_ne!(edited, text);
+    std::fs::write(&path, &edited).unwrap();
+    let err = verify::load_all(&dir).unwrap_err();
+    assert!(
+        err.path.ends_with("rigid-f0.1.json")
+            && err.message.contains("content_hash does not match"),
+        "{err}"
+    );
+    // No hash at all.
+    let mut bare = g.clone();
+    bare.content_hash.clear();
+    std::fs::write(&path, bare.to_text()).unwrap();
+    let err = verify::load_all(&dir).unwrap_err();
+    assert!(err.message.contains("no content_hash"), "{err}");
+    // The committed file itself is consistent.
+    std::fs::write(&path, &text).unwrap();
+    verify::load_all(&dir).unwrap();
 }

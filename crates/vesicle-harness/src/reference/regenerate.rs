@@ -16,9 +16,9 @@ use std::path::{Path, PathBuf};
 use vesicle_ks::scene::{merge_stops, output_times, SceneFile};
 
 /// Reference tolerance: as tight as both libraries hold in double precision.
-pub const RTOL: f64 = 1e-12;
+pub const RTOL: f64 = golden::REFERENCE_RTOL;
 /// Absolute tolerance.
-pub const ATOL: f64 = 1e-14;
+pub const ATOL: f64 = golden::REFERENCE_ATOL;
 
 fn steps_of(sol: &ReferenceSolution) -> u64 {
     sol.stats.get("steps").and_then(|v| v.as_u64()).unwrap_or(0)
@@ -47,7 +47,7 @@ pub fn regenerate_one(dir: &Path, scene_file: &Path) -> Result<PathBuf, Referenc
         .iter()
         .chain(&primary.theta)
         .fold(1.0f64, |m, v| m.max(v.abs()));
-    let bound = (steps_of(&primary) + steps_of(&check)).max(1) as f64 * (RTOL * scale + ATOL);
+    let bound = golden::reference_bound(steps_of(&primary) + steps_of(&check), RTOL, ATOL, scale);
     let (mut max_a, mut max_t, mut worst_t, mut worst) = (0.0f64, 0.0f64, 0.0, 0.0f64);
     for k in 0..t_eval.len() {
         let (da, dt) = (
@@ -83,6 +83,7 @@ pub fn regenerate_one(dir: &Path, scene_file: &Path) -> Result<PathBuf, Referenc
             .into(),
         hard_case: golden::is_hard_case(scene_file),
         scene_hash: spec.hash(),
+        content_hash: String::new(),
         scene: spec,
         provenance: serde_json::json!({
             "generator": "vesicle golden regenerate",
@@ -128,6 +129,7 @@ pub fn regenerate_one(dir: &Path, scene_file: &Path) -> Result<PathBuf, Referenc
             g.strobe.theta.push(primary.theta[k]);
         }
     }
+    g.content_hash = g.compute_content_hash();
     let path = golden::golden_path(dir, scene_file);
     crate::output::write_file(&path, g.to_text().as_bytes()).map_err(|e| regen(e.to_string()))?;
     Ok(path)

@@ -4,6 +4,13 @@
 //! Each file carries its provenance: the scene and its hash, the reference solver and its
 //! tolerances, the library and Python versions, and the agreement between the two
 //! independent reference libraries on that scene.
+//!
+//! A golden file cannot vouch for itself. Its `content_hash` (SHA-256 of the file's canonical
+//! text without that field, [`Golden::compute_content_hash`]) must match, so an edit by
+//! hand is an error. And its error budget is never read from it: [`Golden::reference_budget`]
+//! recomputes it from the provenance (the solvers' tolerances, which must be the ones
+//! regeneration uses, their step counts) and the data, the way regeneration derived it; the
+//! stored `agreement.bound` is only checked against that recomputation.
 
 use crate::provenance::SceneHash;
 use serde::{Deserialize, Serialize};
@@ -12,6 +19,21 @@ use vesicle_ks::scene::SceneFile;
 
 /// Format tag of golden files.
 pub const FORMAT: &str = "vesicle-ks golden v1";
+
+/// Relative tolerance of both reference solves: as tight as both libraries hold in double
+/// precision (regeneration uses it; verify accepts no other).
+pub const REFERENCE_RTOL: f64 = 1e-12;
+/// Absolute tolerance of both reference solves.
+pub const REFERENCE_ATOL: f64 = 1e-14;
+
+/// The accumulated-tolerance bound on the global error of the reference data: each solve
+/// keeps its local error per step within `rtol |y| + atol`, so the two solves' steps
+/// together bound both global errors by `steps (rtol |y|_max + atol)`, `|y|_max >= 1` the
+/// largest stored |alpha|, |theta|. Regeneration requires the two references to agree
+/// within it, and verify adds it to each integrator's own budget.
+pub fn reference_bound(steps: u64, rtol: f64, atol: f64, scale: f64) -> f64 {
+    steps.max(1) as f64 * (rtol * scale + atol)
+}
 
 /// One reference solve: which library and solver, at which tolerances, and its work.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -69,6 +91,11 @@ pub struct Golden {
     pub scene: SceneFile,
     /// [`SceneFile::hash`] of `scene`.
     pub scene_hash: String,
+    /// SHA-256 of the file's canonical text without this field
+    /// ([`Golden::compute_content_hash`]): data and metadata. Empty (absent) in a file that
+    /// predates it, which [`Golden::load`] rejects.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub content_hash: String,
     /// Versions of the crate, Python and each library, and the generating command.
     pub provenance: serde_json::Value,
     /// The solver whose arrays are stored.
@@ -156,6 +183,18 @@ impl Golden {
                 "scene_hash does not match the scene stored in the file (edited by hand?)".into(),
             ));
         }
+        if g.content_hash.is_empty() {
+            return Err(err(
+                "no content_hash: written before golden files were hashed; run `vesicle golden regenerate`".into(),
+            ));
+        }
+        let content = g.compute_content_hash();
+        if g.content_hash != content {
+            return Err(err(format!(
+                "content_hash does not match its content (edited by hand?): stored {}, computed {content}; run `vesicle golden regenerate`",
+                g.content_hash
+            )));
+        }
         if g.scene != *scene {
             return Err(err(
                 "stale: its scene differs from the scene file; run `vesicle golden regenerate`"
@@ -181,7 +220,72 @@ impl Golden {
         if let Some(v) = all.into_iter().find(|v| !v.is_finite()) {
             return Err(err(format!("non-finite value {v}")));
         }
+        let bound = g.reference_budget().map_err(&err)?;
+        let a = &g.agreement;
+        let consistent = (a.bound - bound).abs() <= 1e-12 * bound;
+        if !consistent || !(a.max_abs_alpha <= bound && a.max_abs_theta <= bound) {
+            return Err(err(format!(
+                "agreement {{bound {:e}, max |d alpha| {:e}, max |d theta| {:e}}} is not what its provenance gives: bound {bound:e} recomputed from the step counts and tolerances (the stored bound is never trusted)",
+                a.bound, a.max_abs_alpha, a.max_abs_theta
+            )));
+        }
         Ok(g)
+    }
+
+    /// The largest stored |alpha|, |theta| (output and stroboscopic times), at least 1: the
+    /// `|y|_max` of [`reference_bound`].
+    pub fn scale(&self) -> f64 {
+        self.alpha
+            .iter()
+            .chain(&self.theta)
+            .chain(&self.strobe.alpha)
+            .chain(&self.strobe.theta)
+            .fold(1.0f64, |m, v| m.max(v.abs()))
+    }
+
+    /// The error budget of the stored data, derived from the provenance: [`reference_bound`]
+    /// over both solves' recorded step counts, at the recorded tolerances, which must be
+    /// [`REFERENCE_RTOL`] and [`REFERENCE_ATOL`] (looser references cannot vouch for the
+    /// integrators verify checks at rtol 1e-8).
+    pub fn reference_budget(&self) -> Result<f64, String> {
+        let mut steps = 0u64;
+        for (what, r) in [
+            ("reference", &self.reference),
+            ("cross_check", &self.cross_check),
+        ] {
+            if r.rtol != REFERENCE_RTOL || r.atol != REFERENCE_ATOL {
+                return Err(format!(
+                    "{what} solved at rtol {:e}, atol {:e}: golden references are solved at rtol {REFERENCE_RTOL:e}, atol {REFERENCE_ATOL:e}",
+                    r.rtol, r.atol
+                ));
+            }
+            let n = r
+                .stats
+                .get("steps")
+                .and_then(|v| v.as_u64())
+                .ok_or_else(|| {
+                    format!("{what}.stats has no step count: cannot derive the budget")
+                })?;
+            steps = steps.saturating_add(n);
+        }
+        Ok(reference_bound(
+            steps,
+            REFERENCE_RTOL,
+            REFERENCE_ATOL,
+            self.scale(),
+        ))
+    }
+
+    /// SHA-256 (hex) of [`Golden::to_text`] of this golden with `content_hash` left out:
+    /// every byte of data and metadata.
+    pub fn compute_content_hash(&self) -> String {
+        use sha2::{Digest, Sha256};
+        let bare = Golden {
+            content_hash: String::new(),
+            ..self.clone()
+        };
+        let digest = Sha256::digest(bare.to_text().as_bytes());
+        digest.iter().map(|b| format!("{b:02x}")).collect()
     }
 
     /// The canonical text of a golden file (what regeneration writes; deterministic).

@@ -1,8 +1,11 @@
 //! `vesicle verify`: every golden scene with every integrator, compared with the golden data.
 //!
 //! Budget of a row = the golden data's own error budget + the integrator's error implied by
-//! its settings. The golden part is the accumulated tolerance of the two reference solves
-//! (`agreement.bound`, which their measured agreement had to meet): the measured agreement
+//! its settings. The golden part is the accumulated tolerance of the two reference solves,
+//! recomputed from the file's provenance (their recorded step counts at the reference
+//! tolerances, [`golden::Golden::reference_budget`]), never read from the file: the stored
+//! `agreement.bound` (which their measured agreement had to meet) is only checked against
+//! it when the file is loaded, and the file's content hash must match. The measured agreement
 //! itself is no bound on the stored solver's error (both references can err the same way; on
 //! the rigid scene SciPy's DOP853 is 7.9e-11 off the exact return while the two agree to
 //! 5.3e-11). The integrator part is:
@@ -125,7 +128,14 @@ pub fn verify_row(scene: &Scene, golden: &Golden, method: &Method) -> Row {
         }
     };
     let (ea, et) = errors(&traj, golden);
-    let reference_uncertainty = golden.agreement.bound;
+    let reference_uncertainty = match golden.reference_budget() {
+        Ok(b) => b,
+        Err(e) => {
+            row.outcome = Outcome::Error;
+            row.message = Some(format!("no budget for the golden data: {e}"));
+            return row;
+        }
+    };
     let own = match method {
         Method::Adaptive(_) | Method::Explicit(_) => {
             let (rtol, atol) = method
