@@ -490,14 +490,13 @@ fn verify_rejects_a_golden_with_a_tampered_bound() {
     let dir = tempfile::tempdir().unwrap();
     let from = repo().join("tests/golden");
     std::fs::create_dir_all(dir.path().join("scenes")).unwrap();
-    for name in ["tt-f0.1.json"] {
-        std::fs::copy(
-            from.join("scenes").join(name),
-            dir.path().join("scenes").join(name),
-        )
-        .unwrap();
-        std::fs::copy(from.join(name), dir.path().join(name)).unwrap();
-    }
+    let name = "tt-f0.1.json";
+    std::fs::copy(
+        from.join("scenes").join(name),
+        dir.path().join("scenes").join(name),
+    )
+    .unwrap();
+    std::fs::copy(from.join(name), dir.path().join(name)).unwrap();
     let path = dir.path().join("tt-f0.1.json");
     let mut g: Golden = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     for v in g.theta.iter_mut().chain(&mut g.strobe.theta) {

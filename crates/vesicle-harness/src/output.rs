@@ -327,7 +327,7 @@ mod tests {
         assert_eq!(std::fs::read_to_string(&out).unwrap(), "new");
         assert_eq!(std::fs::read_to_string(&partial).unwrap(), "mine");
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 2);
-        assert!(live().is_empty());
+        assert!(!live().iter().any(|p| p.starts_with(dir.path())));
     }
 
     #[test]
@@ -368,12 +368,8 @@ mod tests {
         }
         let e = write_file(full, b"x").unwrap_err();
         assert!(matches!(e, OutputError::Io { .. }), "{e}");
-        assert!(
-            std::fs::symlink_metadata(full)
-                .unwrap()
-                .file_type()
-                .is_file()
-                == false
-        );
+        use std::os::unix::fs::FileTypeExt;
+        let ft = std::fs::symlink_metadata(full).unwrap().file_type();
+        assert!(ft.is_char_device());
     }
 }

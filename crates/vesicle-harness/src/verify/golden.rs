@@ -223,7 +223,7 @@ impl Golden {
         let bound = g.reference_budget().map_err(&err)?;
         let a = &g.agreement;
         let consistent = (a.bound - bound).abs() <= 1e-12 * bound;
-        if !consistent || !(a.max_abs_alpha <= bound && a.max_abs_theta <= bound) {
+        if !(consistent && a.max_abs_alpha <= bound && a.max_abs_theta <= bound) {
             return Err(err(format!(
                 "agreement {{bound {:e}, max |d alpha| {:e}, max |d theta| {:e}}} is not what its provenance gives: bound {bound:e} recomputed from the step counts and tolerances (the stored bound is never trusted)",
                 a.bound, a.max_abs_alpha, a.max_abs_theta
