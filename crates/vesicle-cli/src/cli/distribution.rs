@@ -42,6 +42,7 @@ pub struct DistributionArgs {
 
 /// Runs `vesicle distribution`.
 pub fn run(args: DistributionArgs) -> Result<(), Failure> {
+    output::check_out(args.out.as_deref())?;
     let scene = Scene::from_file(&args.scene)?;
     let setup = scene.noise_setup()?;
     if args.phase != 0.0 && args.phase != 0.5 {
