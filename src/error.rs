@@ -105,14 +105,53 @@ impl SceneError {
     /// Shorthand for [`SceneError::Invalid`].
     pub fn invalid(
         field: impl Into<String>,
-        value: impl ToString,
+        value: impl FieldValue,
         allowed: impl Into<String>,
     ) -> Self {
         Self::Invalid {
             field: field.into(),
-            value: value.to_string(),
+            value: value.echo(),
             allowed: allowed.into(),
         }
+    }
+}
+
+/// How a value is echoed in a message: numbers in their shortest round-trip form, with an
+/// exponent when large or small (`1e300`, `-1e-300`, not 300 digits), text as given.
+pub trait FieldValue {
+    /// The value as the message shows it.
+    fn echo(&self) -> String;
+}
+
+impl FieldValue for f64 {
+    fn echo(&self) -> String {
+        short(*self)
+    }
+}
+
+macro_rules! field_value_display {
+    ($($t:ty),*) => {$(
+        impl FieldValue for $t {
+            fn echo(&self) -> String {
+                self.to_string()
+            }
+        }
+    )*};
+}
+field_value_display!(&str, String, u64, usize, u32, i32, i64);
+
+/// The shorter of the plain (`{}`) and the scientific (`{:e}`) form of `v`; both read back as
+/// `v`. So `1e300` is echoed as `1e300`, `1e6` as `1e6`, `0.5` as `0.5` and `-1` as `-1`.
+pub fn short(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let plain = format!("{v}");
+    let exp = format!("{v:e}");
+    if exp.len() < plain.len() {
+        exp
+    } else {
+        plain
     }
 }
 

@@ -33,19 +33,7 @@ pub struct Range {
     pub note: &'static str,
 }
 
-/// Shortest readable form of a bound: `1e6`, `0.1`, `1e-14`, `0`.
-pub fn short(x: f64) -> String {
-    if x == 0.0 {
-        return "0".into();
-    }
-    let plain = format!("{x}");
-    let exp = format!("{x:e}");
-    if exp.len() < plain.len() {
-        exp
-    } else {
-        plain
-    }
-}
+pub use crate::error::short;
 
 impl Range {
     /// Whether `v` is allowed.
