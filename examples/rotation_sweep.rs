@@ -21,12 +21,31 @@ fn main() {
     };
     let n = (n as usize).max(2);
     let method = default_method();
-    let rows: Vec<(f64, f64)> = (0..n).into_par_iter().map(|i| {
-        let r = lo + (hi - lo) * i as f64 / (n - 1) as f64;
-        let f = 10.0 * r;
-        let m = Deformable::new(PaperFitV09, Viscosities { eta_in: 8.0, eta_mb: 0.0 }, ShearProtocol { mean: 10.0, amplitude: 5.0, frequency: f });
-        let map = StroboscopicMap::new(&m, &method, 1.0 / f);
-        (r, rotation_number(&map, [0.3, 0.0], 1000, 2000).unwrap_or(f64::NAN))
-    }).collect();
-    for (r, rho) in rows { println!("{r:.5} {rho:.6}"); }
+    let rows: Vec<(f64, f64)> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let r = lo + (hi - lo) * i as f64 / (n - 1) as f64;
+            let f = 10.0 * r;
+            let m = Deformable::new(
+                PaperFitV09,
+                Viscosities {
+                    eta_in: 8.0,
+                    eta_mb: 0.0,
+                },
+                ShearProtocol {
+                    mean: 10.0,
+                    amplitude: 5.0,
+                    frequency: f,
+                },
+            );
+            let map = StroboscopicMap::new(&m, &method).expect("oscillatory shear");
+            (
+                r,
+                rotation_number(&map, [0.3, 0.0], 1000, 2000).unwrap_or(f64::NAN),
+            )
+        })
+        .collect();
+    for (r, rho) in rows {
+        println!("{r:.5} {rho:.6}");
+    }
 }

@@ -2,6 +2,8 @@
 
 use std::f64::consts::PI;
 use vesicle_ks::analysis::attractors::*;
+use vesicle_ks::analysis::bifurcation::*;
+use vesicle_ks::analysis::continuation::*;
 use vesicle_ks::analysis::fixed_points::*;
 use vesicle_ks::analysis::fold::*;
 use vesicle_ks::analysis::mean_shear::rotation_number;
@@ -14,7 +16,7 @@ use vesicle_ks::model::*;
 fn table(g0: f64, eta: f64, f: f64, n: usize) -> AttractorTable {
     let model = deformable(eta, g0, f);
     let method = default_method();
-    let map = StroboscopicMap::new(&model, &method, 1.0 / f);
+    let map = StroboscopicMap::new(&model, &method).expect("oscillatory shear");
     let init: Vec<(f64, [f64; 2])> = initial_angles(n)
         .into_iter()
         .map(|x| (x, [0.325, x * PI]))
@@ -79,7 +81,7 @@ fn rigid_model_with_zero_mean_has_no_attractor() {
         ShearProtocol::oscillatory(1.0, 0.1),
     );
     let method = default_method();
-    let map = StroboscopicMap::new(&model, &method, 10.0);
+    let map = StroboscopicMap::new(&model, &method).expect("oscillatory shear");
     let init: Vec<(f64, [f64; 1])> = initial_angles(12)
         .into_iter()
         .map(|x| (x, [x * PI]))
@@ -127,7 +129,7 @@ fn rigid_rotation_number_is_exact() {
         },
     );
     let method = default_method();
-    let map = StroboscopicMap::new(&model, &method, 1.0 / f);
+    let map = StroboscopicMap::new(&model, &method).expect("oscillatory shear");
     let m = 400;
     let rho = rotation_number(&map, [0.1], 10, m).unwrap();
     let exact = -gm * (1.0 - b * b).sqrt() / (2.0 * PI * f);
@@ -143,7 +145,7 @@ fn rigid_rotation_number_is_exact() {
 fn strobe_fixed_points_match_fig5a_and_attractors() {
     let model = deformable(1.0, 1.0, 0.25);
     let method = default_method();
-    let map = StroboscopicMap::new(&model, &method, 4.0);
+    let map = StroboscopicMap::new(&model, &method).expect("oscillatory shear");
     let fps = find_fixed_points(&map, 0.325, alpha_bounds(), &SearchOptions::default());
     let saddles: Vec<f64> = fps
         .iter()
@@ -168,20 +170,23 @@ fn strobe_fixed_points_match_fig5a_and_attractors() {
     }
 }
 
-/// The fold of the second cycle: it exists just above the located frequency and not below
-/// (2 % away, far outside the stated precision), and the paper's f = 0.11 (two digits).
+/// The fold of the second cycle at (gamma_0, eta) = (1, 1): the first destabilising event
+/// is a fold (Q multiplier +1), located to 1e-7 in ln f; the cycle exists 2 % above it and
+/// not 2 % below (far outside the precision), and the paper's f = 0.11 (two digits).
 #[test]
 fn fold_of_second_cycle() {
     let method = default_method();
-    let fold = second_cycle_fold(1.0, 1.0, &method, &FoldOptions::default());
-    let fc = fold.frequency.expect("fold found");
-    assert!(fold.precision < 1e-4);
+    let s = second_cycle_bifurcation(1.0, 1.0, &method, 1e-3, &cycle_options());
+    let Some(Event::Bifurcation(b)) = &s.first else {
+        panic!("{:?}", s.first)
+    };
+    assert_eq!(b.kind, BifurcationKind::Fold);
+    let fc = b.parameter;
+    assert!(b.precision < 1e-6, "{b:?}");
+    assert!((b.spectrum[0].0 - 1.0).abs() < 1e-6, "{b:?}");
     assert!((fc - 0.11).abs() < 0.005, "f_c = {fc}");
     assert!(second_cycle_node(1.0, 1.0, fc * 1.02, &method).is_some());
     assert!(second_cycle_node(1.0, 1.0, fc * 0.98, &method).is_none());
-    // The normal-form extrapolation agrees with the bracket.
-    let fe = fold.frequency_extrapolated.unwrap();
-    assert!((fe - fc).abs() < 1e-4, "{fe} vs {fc}");
 }
 
 /// The analyses' DOP853 (rtol 1e-10) against the paper's RK4 at dt = 5e-4 on 10 periods at
@@ -191,10 +196,12 @@ fn default_method_agrees_with_paper_rk4() {
     let model = deformable(1.0, 1.0, 0.1);
     let fast = default_method();
     let rk4 = Method::Rk4(Rk4::new(5e-4));
-    let a = StroboscopicMap::new(&model, &fast, 10.0)
+    let a = StroboscopicMap::new(&model, &fast)
+        .expect("oscillatory shear")
         .iterate([0.325, -0.3], 10)
         .unwrap();
-    let b = StroboscopicMap::new(&model, &rk4, 10.0)
+    let b = StroboscopicMap::new(&model, &rk4)
+        .expect("oscillatory shear")
         .iterate([0.325, -0.3], 10)
         .unwrap();
     for (x, y) in a.iter().zip(&b) {
@@ -208,7 +215,7 @@ fn default_method_agrees_with_paper_rk4() {
 fn through_sphere_start_is_a_status() {
     let model = deformable(6.0, 10.0, 0.02);
     let method = Method::Rk4(Rk4::new(5e-4));
-    let map = StroboscopicMap::new(&model, &method, 50.0);
+    let map = StroboscopicMap::new(&model, &method).expect("oscillatory shear");
     let init = vec![(0.425, [0.325, 0.425 * PI]), (0.0, [0.325, 0.0])];
     let mut opts = AttractorOptions::default();
     opts.convergence.max_periods = 50;
@@ -264,10 +271,14 @@ fn locking_window_edges_bound_the_locked_plateau() {
     let w = locking_window(&fam, &method, 0.766, [0.3, 0.0], (-1, 1), 600, bounds, 1e-6).unwrap();
     let (lo, hi) = (w.low.frequency.unwrap(), w.high.frequency.unwrap());
     assert!(lo < 0.766 && 0.766 < hi, "{lo} {hi}");
-    assert!(w.multipliers.iter().all(|m| *m < 1.0), "{:?}", w.multipliers);
+    assert!(
+        w.multipliers.iter().all(|m| *m < 1.0),
+        "{:?}",
+        w.multipliers
+    );
     let rho = |f: f64| {
         let m = fam(f);
-        let map = StroboscopicMap::new(&m, &method, 1.0 / f);
+        let map = StroboscopicMap::new(&m, &method).expect("oscillatory shear");
         rotation_number(&map, [0.3, 0.0], 1500, 2000).unwrap()
     };
     let width = hi - lo;
@@ -281,25 +292,21 @@ fn locking_window_edges_bound_the_locked_plateau() {
     }
 }
 
-/// A saddle-node of the stable node is reported only where the node is still stable at the
-/// end of its branch: at (gamma_0, eta) = (10, 6) the node followed down in f loses
-/// stability on the way (leading |lambda| ~ 1.48 where the branch ends), so no frequency is
-/// given; at (10, 8) the branch ends at a clean saddle-node, where the normal-form estimate
-/// from the last multipliers agrees with the bracket (|difference| below twice the 1e-6
-/// bracket half-width; measured 9e-7).
+/// The false fold of the old continuation: at (gamma_0, eta) = (0.1, 1) the second cycle
+/// (symmetric: a fixed point of Q) is destabilised by a Q multiplier through -1, a
+/// symmetry-breaking pitchfork of P, near f = 0.016 (attractor counting: two attractors at
+/// f = 0.017, one at 0.0158), not by a fold at f = 0.004. The multiplier at the located point
+/// is -1 to 1e-6 (the secant stops at an arclength bracket of 1e-7, where the test function
+/// 1 + tr + det is below 1e-6).
 #[test]
-fn a_fold_is_reported_only_for_a_stable_node() {
+fn second_cycle_at_low_amplitude_ends_in_a_pitchfork() {
     let method = default_method();
-    let opts = FoldOptions {
-        precision: 1e-6,
-        ..FoldOptions::default()
+    let s = second_cycle_bifurcation(1.0, 0.1, &method, 1e-3, &cycle_options());
+    assert_eq!(s.branch.as_ref().unwrap().map, MapKind::SymmetricHalf);
+    let Some(Event::Bifurcation(b)) = &s.first else {
+        panic!("{:?}", s.first)
     };
-    let lost = second_cycle_fold(6.0, 10.0, &method, &opts);
-    assert!(lost.frequency.is_none(), "{lost:?}");
-    assert!(lost.last_multiplier > 1.0 && lost.status.contains("unstable"), "{lost:?}");
-    let clean = second_cycle_fold(8.0, 10.0, &method, &opts);
-    let f = clean.frequency.expect("a fold at (10, 8)");
-    assert!(clean.last_multiplier < 1.0, "{clean:?}");
-    let extrapolated = clean.frequency_extrapolated.expect("normal-form estimate");
-    assert!((f - extrapolated).abs() < 2e-6, "{f} vs {extrapolated}");
+    assert_eq!(b.kind, BifurcationKind::SymmetryBreakingPitchfork);
+    assert!((b.spectrum[0].0 + 1.0).abs() < 1e-6, "{b:?}");
+    assert!(b.parameter > 0.0158 && b.parameter < 0.017, "{b:?}");
 }

@@ -17,6 +17,7 @@
 
 use super::strobe::{eigenvalues, reduce_theta_over_pi, state_distance, StroboscopicMap};
 use crate::error::IntegrateError;
+use crate::integrate::Integrator;
 use crate::model::{ShearProtocol, VectorField};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -88,8 +89,8 @@ pub enum Outcome<const N: usize> {
 
 /// Iterates the map from `y0` until its samples converge (module docs), in chunks that each
 /// restart at `t = 0` (the map does not depend on `n`).
-pub fn converge<const N: usize, M: VectorField<N>>(
-    map: &StroboscopicMap<'_, N, M>,
+pub fn converge<const N: usize, M: VectorField<N>, I: Integrator>(
+    map: &StroboscopicMap<'_, N, M, I>,
     y0: [f64; N],
     opts: &ConvergenceOptions,
 ) -> Outcome<N> {
@@ -357,8 +358,8 @@ pub fn initial_angles(n: usize) -> Vec<f64> {
 /// Finds the attractors reached from `initial` (pairs of `theta_int/pi` and state) and their
 /// basins. Runs in parallel (rayon); the result does not depend on the thread count (each
 /// initial condition is independent and results are collected in index order).
-pub fn find_attractors<const N: usize, M: VectorField<N>>(
-    map: &StroboscopicMap<'_, N, M>,
+pub fn find_attractors<const N: usize, M: VectorField<N>, I: Integrator>(
+    map: &StroboscopicMap<'_, N, M, I>,
     shear: &ShearProtocol,
     initial: &[(f64, [f64; N])],
     opts: &AttractorOptions,
@@ -375,8 +376,8 @@ pub fn find_attractors<const N: usize, M: VectorField<N>>(
     cluster(map, shear, initial, &outcomes, opts)
 }
 
-fn cluster<const N: usize, M: VectorField<N>>(
-    map: &StroboscopicMap<'_, N, M>,
+fn cluster<const N: usize, M: VectorField<N>, I: Integrator>(
+    map: &StroboscopicMap<'_, N, M, I>,
     shear: &ShearProtocol,
     initial: &[(f64, [f64; N])],
     outcomes: &[Outcome<N>],
@@ -465,8 +466,8 @@ fn cluster<const N: usize, M: VectorField<N>>(
     }
 }
 
-fn describe<const N: usize, M: VectorField<N>>(
-    map: &StroboscopicMap<'_, N, M>,
+fn describe<const N: usize, M: VectorField<N>, I: Integrator>(
+    map: &StroboscopicMap<'_, N, M, I>,
     shear: &ShearProtocol,
     rep: &MapCycle<N>,
     members: &[usize],

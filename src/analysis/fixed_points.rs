@@ -8,9 +8,19 @@
 //! `max_step_theta`, and alpha is kept inside the model's domain. Convergence: `|F| <
 //! residual_tol` (max norm). The multipliers are the eigenvalues of `DP` at the solution;
 //! stable means all of modulus `< 1`.
+//!
+//! The same Newton iteration solves `Q(y) - y - k pi e_theta = 0` for the symmetric
+//! half-period map `Q` of [`super::strobe`] ([`MapKind::SymmetricHalf`]): a symmetric cycle
+//! is a fixed point of `Q`, and its `P` multipliers are the squares of the `Q` ones.
+//! [`find_fixed_points`] searches both maps at zero mean shear, because a strongly repelling
+//! symmetric saddle (`|lambda| ~ 4` at `(gamma_0, eta) = (0.1, 1)`, `f <= 0.005`) has a
+//! Newton basin for `P` that the relaxed seeds miss, while for `Q` its multiplier is only
+//! `|mu| = 2` and unrelaxed seeds on the `theta` grid reach it.
 
+use super::error::AnalysisError;
 use super::strobe::{eigenvalues, reduce_theta_over_pi, state_distance, StroboscopicMap};
 use crate::error::IntegrateError;
+use crate::integrate::Integrator;
 use crate::model::VectorField;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -43,6 +53,34 @@ impl Default for NewtonOptions {
     }
 }
 
+/// Which map a fixed point is a fixed point of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum MapKind {
+    /// The period map `P` (or the iterate the [`StroboscopicMap`] stands for).
+    Period,
+    /// The symmetric half-period map `Q` (`P = Q^2`; zero mean shear only).
+    SymmetricHalf,
+}
+
+/// `M(y)` and `DM(y)` for the map `kind` of `map`.
+pub fn apply_map<const N: usize, M: VectorField<N>, I: Integrator>(
+    map: &StroboscopicMap<'_, N, M, I>,
+    kind: MapKind,
+    y: [f64; N],
+) -> Result<([f64; N], [[f64; N]; N]), AnalysisError> {
+    match kind {
+        MapKind::Period => Ok(map.map_with_jacobian(y, 1)?),
+        MapKind::SymmetricHalf => map.half_map_with_jacobian(y),
+    }
+}
+
+/// `C = A B` for square matrices.
+pub(crate) fn mat_mul<const N: usize>(a: &[[f64; N]; N], b: &[[f64; N]; N]) -> [[f64; N]; N] {
+    std::array::from_fn(|r| std::array::from_fn(|c| (0..N).map(|k| a[r][k] * b[k][c]).sum()))
+}
+
 /// A fixed point of the stroboscopic map.
 #[derive(Debug, Clone, Serialize)]
 pub struct FixedPoint {
@@ -62,6 +100,13 @@ pub struct FixedPoint {
     pub residual: f64,
     /// Newton iterations used.
     pub iterations: usize,
+    /// `period`: found as a fixed point of `P`; `symmetric_half`: of `Q` (a symmetric cycle;
+    /// `stable`, `multipliers` and `winding` still refer to `P`).
+    pub found_as: MapKind,
+    /// For a symmetric cycle, the multipliers `(re, im)` of `DQ` (their squares are the `P`
+    /// multipliers); `None` for a cycle found as a fixed point of `P` only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub half_map_multipliers: Option<Vec<(f64, f64)>>,
     /// The state (in the model's component order).
     #[serde(skip)]
     pub state: Vec<f64>,
@@ -90,6 +135,17 @@ pub enum NewtonFailure {
     Singular,
     /// An integration failed.
     Integrate(IntegrateError),
+    /// The map cannot be applied (the half-period map at non-zero mean shear).
+    Map(AnalysisError),
+}
+
+impl From<AnalysisError> for NewtonFailure {
+    fn from(e: AnalysisError) -> Self {
+        match e {
+            AnalysisError::Integrate(e) => NewtonFailure::Integrate(e),
+            other => NewtonFailure::Map(other),
+        }
+    }
 }
 
 /// `F = P(y) - y - k pi e_theta`, `k` fixed or (when `None`) the nearest integer.
@@ -115,7 +171,7 @@ fn norm<const N: usize>(v: &[f64; N]) -> f64 {
 }
 
 /// Solves `(A) x = b` for 1x1 and 2x2 `A`; `None` when singular.
-fn solve<const N: usize>(a: &[[f64; N]; N], b: &[f64; N]) -> Option<[f64; N]> {
+pub(crate) fn solve<const N: usize>(a: &[[f64; N]; N], b: &[f64; N]) -> Option<[f64; N]> {
     match N {
         1 => (a[0][0] != 0.0).then(|| std::array::from_fn(|_| b[0] / a[0][0])),
         2 => {
@@ -135,8 +191,21 @@ fn solve<const N: usize>(a: &[[f64; N]; N], b: &[f64; N]) -> Option<[f64; N]> {
 /// Newton's method for a fixed point of `P` with winding `winding` (`None`: the nearest
 /// integer at each step) from `y0`. `alpha_bounds` keeps the shape component inside the
 /// domain.
-pub fn newton<const N: usize, M: VectorField<N>>(
-    map: &StroboscopicMap<'_, N, M>,
+pub fn newton<const N: usize, M: VectorField<N>, I: Integrator>(
+    map: &StroboscopicMap<'_, N, M, I>,
+    y0: [f64; N],
+    winding: Option<i64>,
+    alpha_bounds: (f64, f64),
+    opts: &NewtonOptions,
+) -> Result<FixedPoint, NewtonFailure> {
+    newton_map(map, MapKind::Period, y0, winding, alpha_bounds, opts)
+}
+
+/// [`newton`] for the fixed points of the map `kind` (`Q(y) = y + k pi e_theta` for
+/// [`MapKind::SymmetricHalf`]); the point returned describes the cycle under `P`.
+pub fn newton_map<const N: usize, M: VectorField<N>, I: Integrator>(
+    map: &StroboscopicMap<'_, N, M, I>,
+    kind: MapKind,
     y0: [f64; N],
     winding: Option<i64>,
     alpha_bounds: (f64, f64),
@@ -146,14 +215,22 @@ pub fn newton<const N: usize, M: VectorField<N>>(
     let mut y = y0;
     let mut last_res = f64::INFINITY;
     for it in 0..=opts.max_iterations {
-        let (py, dp) = map
-            .map_with_jacobian(y, 1)
-            .map_err(NewtonFailure::Integrate)?;
+        let (py, dp) = apply_map(map, kind, y)?;
         let (f, k) = residual(&y, &py, ti, winding);
         let res = norm(&f);
         last_res = res;
         if res < opts.residual_tol {
-            return Ok(fixed_point(map, y, &dp, k, res, it));
+            return Ok(match kind {
+                MapKind::Period => fixed_point(map, y, &dp, k, res, it),
+                MapKind::SymmetricHalf => {
+                    // P = Q^2 and DQ is pi-periodic in theta, so DP = DQ DQ and a Q winding
+                    // k gives P(y) = Q(y + k pi) = Q(y) - k pi = y: P winding 0.
+                    let mut p = fixed_point(map, y, &mat_mul(&dp, &dp), 0, res, it);
+                    p.found_as = MapKind::SymmetricHalf;
+                    p.half_map_multipliers = Some(eigenvalues(&dp));
+                    p
+                }
+            });
         }
         if it == opts.max_iterations {
             break;
@@ -187,8 +264,8 @@ pub fn newton<const N: usize, M: VectorField<N>>(
     Err(NewtonFailure::NoConvergence { residual: last_res })
 }
 
-fn fixed_point<const N: usize, M: VectorField<N>>(
-    map: &StroboscopicMap<'_, N, M>,
+fn fixed_point<const N: usize, M: VectorField<N>, I: Integrator>(
+    map: &StroboscopicMap<'_, N, M, I>,
     y: [f64; N],
     dp: &[[f64; N]; N],
     winding: i64,
@@ -206,6 +283,8 @@ fn fixed_point<const N: usize, M: VectorField<N>>(
         winding,
         residual,
         iterations,
+        found_as: MapKind::Period,
+        half_map_multipliers: None,
         state: y.to_vec(),
     }
 }
@@ -236,10 +315,13 @@ impl Default for SearchOptions {
 }
 
 /// Multi-start Newton: seeds at `theta/pi = -0.5 + (k + 0.5)/seeds` with `alpha = alpha_seed`,
-/// each relaxed for `relax_periods` periods, then Newton with free winding; distinct roots
-/// are returned sorted by theta. Seeds that fail are skipped (a seed is only a guess).
-pub fn find_fixed_points<const N: usize, M: VectorField<N>>(
-    map: &StroboscopicMap<'_, N, M>,
+/// each relaxed for `relax_periods` periods, then Newton with free winding; at zero mean
+/// shear the same seeds, unrelaxed, also start Newton on the half-period map `Q` (module
+/// docs), which finds the repelling symmetric saddles. Distinct roots are returned sorted by
+/// theta (a root found both ways is kept once, with its `Q` multipliers). Seeds that fail
+/// are skipped (a seed is only a guess).
+pub fn find_fixed_points<const N: usize, M: VectorField<N>, I: Integrator>(
+    map: &StroboscopicMap<'_, N, M, I>,
     alpha_seed: f64,
     alpha_bounds: (f64, f64),
     opts: &SearchOptions,
@@ -255,15 +337,34 @@ pub fn find_fixed_points<const N: usize, M: VectorField<N>>(
             newton(map, y, None, alpha_bounds, &opts.newton).ok()
         })
         .collect();
+    let symmetric: Vec<Option<FixedPoint>> = if map.check_symmetric().is_ok() {
+        (0..n)
+            .into_par_iter()
+            .map(|k| {
+                let theta = PI * (-0.5 + (k as f64 + 0.5) / n as f64);
+                let y0: [f64; N] =
+                    std::array::from_fn(|i| if i == ti { theta } else { alpha_seed });
+                let kind = MapKind::SymmetricHalf;
+                newton_map(map, kind, y0, None, alpha_bounds, &opts.newton).ok()
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
     let mut out: Vec<FixedPoint> = Vec::new();
-    for r in roots.into_iter().flatten() {
+    for r in roots.into_iter().chain(symmetric).flatten() {
         let y: [f64; N] = std::array::from_fn(|i| r.state[i]);
-        let dup = out.iter().any(|q| {
+        let dup = out.iter_mut().find(|q| {
             let z: [f64; N] = std::array::from_fn(|i| q.state[i]);
             state_distance(&y, &z, ti) < opts.dedup_tol
         });
-        if !dup {
-            out.push(r);
+        match dup {
+            Some(q) => {
+                if q.half_map_multipliers.is_none() {
+                    q.half_map_multipliers = r.half_map_multipliers;
+                }
+            }
+            None => out.push(r),
         }
     }
     out.sort_by(|a, b| a.theta_over_pi.total_cmp(&b.theta_over_pi));

@@ -12,20 +12,24 @@
 //!   `x ~ |c| sin(2 pi f t + arg(c) + pi/2)`, so the delay is `-(arg c + pi/2)` reduced to
 //!   `[0, 2 pi)` (reported as a fraction of the period).
 //! * **Locking**: `rho = n/m` is locked when the map `P^m` has a fixed point with winding
-//!   `n` (Newton), the windows' edges are folds of that fixed point (continuation in f).
+//!   `n` (Newton); the windows' edges are the folds of that fixed point, located by the
+//!   pseudo-arclength continuation of [`super::bifurcation::follow_cycle`] in f (an edge is
+//!   the first fold on each side; any other event first is reported instead).
 
+use super::bifurcation::follow_cycle;
+use super::continuation::{BifurcationKind, BranchEnd, ContinuationOptions, Event};
+use super::error::AnalysisError;
 use super::fixed_points::{newton, NewtonOptions};
-use super::fold::{continue_to_fold, Fold, FoldOptions};
 use super::strobe::StroboscopicMap;
 use crate::error::IntegrateError;
-use crate::integrate::Method;
+use crate::integrate::Integrator;
 use crate::model::VectorField;
 use serde::Serialize;
 use std::f64::consts::PI;
 
 /// Rotation number from `y0` after `transient` periods over `periods` periods.
-pub fn rotation_number<const N: usize, M: VectorField<N>>(
-    map: &StroboscopicMap<'_, N, M>,
+pub fn rotation_number<const N: usize, M: VectorField<N>, I: Integrator>(
+    map: &StroboscopicMap<'_, N, M, I>,
     y0: [f64; N],
     transient: usize,
     periods: usize,
@@ -45,8 +49,8 @@ pub fn rotation_number<const N: usize, M: VectorField<N>>(
 
 /// The stroboscopic return map: `(theta_n/pi, theta_{n+1}/pi)` for `n = transient ..
 /// transient + count`, theta unwrapped from the first sample reduced into `[-pi/2, pi/2)`.
-pub fn return_map<const N: usize, M: VectorField<N>>(
-    map: &StroboscopicMap<'_, N, M>,
+pub fn return_map<const N: usize, M: VectorField<N>, I: Integrator>(
+    map: &StroboscopicMap<'_, N, M, I>,
     y0: [f64; N],
     transient: usize,
     count: usize,
@@ -89,6 +93,56 @@ pub fn nearby_rational(x: f64, max_den: i64, tol: f64) -> Option<(i64, i64)> {
     })
 }
 
+/// One edge of a locking window.
+#[derive(Debug, Clone, Serialize)]
+pub struct Edge {
+    /// The edge frequency (a fold of the locked cycle), `None` when not found.
+    pub frequency: Option<f64>,
+    /// Half the width of the final bracket in f.
+    pub precision: f64,
+    /// What ended the search on this side.
+    pub status: EdgeStatus,
+}
+
+/// How the search for one edge ended.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "status", rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum EdgeStatus {
+    /// A fold of the locked cycle: the edge.
+    Fold,
+    /// The locked cycle lost stability through another bifurcation first (no fold edge).
+    OtherBifurcation {
+        /// Its type.
+        kind: BifurcationKind,
+        /// Its frequency.
+        frequency: f64,
+    },
+    /// The branch was lost (the continuation could not go on) at this frequency.
+    Lost {
+        /// Last frequency reached.
+        frequency: f64,
+    },
+    /// The branch went on to the end of the search interval without an event.
+    NoEvent {
+        /// How it ended.
+        end: BranchEnd,
+    },
+}
+
+impl std::fmt::Display for EdgeStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            EdgeStatus::Fold => write!(f, "fold"),
+            EdgeStatus::OtherBifurcation { kind, frequency } => {
+                write!(f, "{kind:?} at f = {frequency:.6} before any fold")
+            }
+            EdgeStatus::Lost { frequency } => write!(f, "branch lost at f = {frequency:.6}"),
+            EdgeStatus::NoEvent { end } => write!(f, "no event before {end:?}"),
+        }
+    }
+}
+
 /// A locking window `rho = winding/periods` in the shear frequency, with both edges.
 #[derive(Debug, Clone, Serialize)]
 pub struct LockingWindow {
@@ -99,52 +153,85 @@ pub struct LockingWindow {
     /// Its Floquet multipliers' moduli (both < 1: the locked cycle is the attractor).
     pub multipliers: Vec<f64>,
     /// The lower edge (a fold of the locked cycle).
-    pub low: Fold,
+    pub low: Edge,
     /// The upper edge.
-    pub high: Fold,
+    pub high: Edge,
 }
 
 /// The locking window `rho = winding/periods` containing `f_inside`: relax `y0` under the
 /// `periods`-th iterate `P^m` of the stroboscopic map for `relax` iterations, refine the
 /// locked cycle as a fixed point of `P^m` with winding `n` (Newton), and follow it in `f`
-/// both ways to its saddle-node folds ([`continue_to_fold`], first step `1e-4 f`, bracket
-/// half-width `precision`, within 5% of `f_inside`). Errors say which step failed (e.g. no
-/// locked cycle at `f_inside`: the frequency lies outside the window).
+/// both ways within 5% of `f_inside` ([`follow_cycle`], first step `1e-4` in `ln f`, largest
+/// `2e-3`, events located to `precision` in f) to the first event on each side, which is the
+/// edge when it is a fold. Fails when there is no locked cycle at `f_inside` (the frequency
+/// lies outside the window).
 #[allow(clippy::too_many_arguments)]
-pub fn locking_window<const N: usize, M: VectorField<N>>(
+pub fn locking_window<M: VectorField<2>, I: Integrator + Sync>(
     model_at: &(dyn Fn(f64) -> M + Sync),
-    method: &Method,
+    method: &I,
     f_inside: f64,
-    y0: [f64; N],
+    y0: [f64; 2],
     (winding, periods): (i64, usize),
     relax: usize,
     alpha_bounds: (f64, f64),
     precision: f64,
-) -> Result<LockingWindow, String> {
+) -> Result<LockingWindow, AnalysisError> {
     let m = model_at(f_inside);
-    let map = StroboscopicMap::new(&m, method, periods.max(1) as f64 / f_inside);
-    let y = *map
-        .iterate(y0, relax)
-        .map_err(|e| format!("relaxing at f = {f_inside}: {e}"))?
-        .last()
-        .ok_or("no iterate")?;
-    let fp = newton(&map, y, Some(winding), alpha_bounds, &NewtonOptions {
-        max_iterations: 15,
-        ..NewtonOptions::default()
-    })
-    .map_err(|e| format!("no locked cycle rho = {winding}/{periods} at f = {f_inside}: {e:?}"))?;
-    let start: [f64; N] = std::array::from_fn(|i| fp.state[i]);
-    let opts = |step: f64| FoldOptions {
-        first_step: step,
-        precision,
-        f_bounds: (0.95 * f_inside, 1.05 * f_inside),
-        periods,
-        ..FoldOptions::default()
+    let map = StroboscopicMap::new(&m, method)?.iterated(periods);
+    let y = *map.iterate(y0, relax)?.last().expect("non-empty");
+    let fp = newton(
+        &map,
+        y,
+        Some(winding),
+        alpha_bounds,
+        &NewtonOptions {
+            max_iterations: 15,
+            ..NewtonOptions::default()
+        },
+    )
+    .map_err(|reason| AnalysisError::NoFixedPoint {
+        frequency: f_inside,
+        reason: Box::new(reason),
+    })?;
+    let opts = ContinuationOptions {
+        initial_step: 1e-4,
+        max_step: 2e-3,
+        alpha_bounds,
+        locate_tol: precision / f_inside,
+        ..ContinuationOptions::default()
     };
-    let (low, high) = rayon::join(
-        || continue_to_fold(model_at, method, f_inside, start, winding, alpha_bounds, &opts(-1e-4)),
-        || continue_to_fold(model_at, method, f_inside, start, winding, alpha_bounds, &opts(1e-4)),
-    );
+    let family = |f: f64| model_at(f);
+    let edge = |f_end: f64| {
+        let b = follow_cycle(&family, method, &fp, periods, (f_inside, f_end), &opts);
+        let first = b.branch.events.first();
+        let (frequency, precision, status) = match first {
+            Some(Event::Bifurcation(e)) if e.kind == BifurcationKind::Fold => {
+                (Some(e.parameter), e.precision, EdgeStatus::Fold)
+            }
+            Some(Event::Bifurcation(e)) => (
+                None,
+                e.precision,
+                EdgeStatus::OtherBifurcation {
+                    kind: e.kind,
+                    frequency: e.parameter,
+                },
+            ),
+            Some(ev) => (
+                None,
+                f64::NAN,
+                EdgeStatus::Lost {
+                    frequency: ev.parameter(),
+                },
+            ),
+            None => (None, f64::NAN, EdgeStatus::NoEvent { end: b.branch.end }),
+        };
+        Edge {
+            frequency,
+            precision,
+            status,
+        }
+    };
+    let (low, high) = rayon::join(|| edge(0.95 * f_inside), || edge(1.05 * f_inside));
     Ok(LockingWindow {
         rotation: (winding, periods),
         state: fp.state.clone(),

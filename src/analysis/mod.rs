@@ -2,12 +2,16 @@
 //! attractors and fixed points, saddle-node continuation, frequency responses and the
 //! finite-mean-shear measures of Sec. VI.
 //!
-//! Every analysis takes the integrator as a [`Method`]; [`default_method`] is the one the
-//! figures and `vesicle reproduce` use, with its accuracy stated there.
+//! Every analysis is generic over any [`crate::integrate::Integrator`] (a [`Method`] is one);
+//! [`default_method`] is the one the figures and `vesicle reproduce` use, with its accuracy
+//! stated there. The stroboscopic period is always the model's own shear period.
 
 pub mod attractors;
+pub mod bifurcation;
+pub mod continuation;
 pub mod distribution;
 pub mod ensemble;
+pub mod error;
 pub mod fixed_points;
 pub mod fokker_planck;
 pub mod fold;

@@ -10,7 +10,7 @@
 use super::attractors::{classify_cycle, converge, ConvergenceOptions, CycleClass, Outcome};
 use super::mean_shear::phase_delay;
 use super::strobe::{reduce_theta_over_pi, StroboscopicMap};
-use crate::integrate::Method;
+use crate::integrate::Integrator;
 use crate::model::{ShearProtocol, VectorField};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -118,8 +118,8 @@ fn extremum(x: &[f64], n: usize, samples_per_period: usize, sign: f64) -> (f64, 
 }
 
 /// Converges from `y0` and measures the cycle reached.
-pub fn measure<const N: usize, M: VectorField<N>>(
-    map: &StroboscopicMap<'_, N, M>,
+pub fn measure<const N: usize, M: VectorField<N>, I: Integrator>(
+    map: &StroboscopicMap<'_, N, M, I>,
     shear: &ShearProtocol,
     y0: [f64; N],
     conv: &ConvergenceOptions,
@@ -195,10 +195,10 @@ pub fn measure<const N: usize, M: VectorField<N>>(
 /// `continuation = true`: the frequencies are visited in the given order and each starts
 /// from the previous cycle's stroboscopic state (`y0` for the first, or after a failure).
 #[allow(clippy::too_many_arguments)]
-pub fn sweep<const N: usize, M: VectorField<N>>(
+pub fn sweep<const N: usize, M: VectorField<N>, I: Integrator + Sync>(
     model_at: &(dyn Fn(f64) -> M + Sync),
     shear_at: &(dyn Fn(f64) -> ShearProtocol + Sync),
-    method: &Method,
+    method: &I,
     frequencies: &[f64],
     y0: [f64; N],
     continuation: bool,
@@ -209,8 +209,10 @@ pub fn sweep<const N: usize, M: VectorField<N>>(
 ) -> Vec<CycleMeasures> {
     let one = |f: f64, y: [f64; N]| {
         let model = model_at(f);
-        let map = StroboscopicMap::new(&model, method, 1.0 / f);
-        let m = measure(&map, &shear_at(f), y, conv, samples_per_period, window);
+        let m = match StroboscopicMap::new(&model, method) {
+            Ok(map) => measure(&map, &shear_at(f), y, conv, samples_per_period, window),
+            Err(e) => CycleMeasures::failed(f, e.to_string()),
+        };
         tick();
         m
     };

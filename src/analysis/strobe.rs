@@ -7,6 +7,20 @@
 //! integrator of [`crate::integrate`] lands on them exactly (fixed-step RK4 takes equal
 //! steps between them, the adaptive methods stop there).
 //!
+//! The period comes from the model's own shear protocol ([`VectorField::shear`]), never
+//! passed beside it; [`StroboscopicMap::new`] fails with [`AnalysisError::NotPeriodic`] when
+//! the shear does not oscillate. The map is generic over any [`Integrator`].
+//!
+//! **The symmetric half-period map.** At zero mean shear `gamma(t + T/2) = -gamma(t)`, and the
+//! KS equations are invariant under `(t, theta, gamma) -> (t + T/2, -theta, -gamma)`
+//! (`d theta/dt = gamma/2 (-1 + B cos 2 theta)` and `gamma sin 2 theta` are both unchanged),
+//! so with `R (alpha, theta) = (alpha, -theta)` and `Phi` the flow,
+//! `Phi(T, T/2) = R Phi(T/2, 0) R` and `P = Q^2` with `Q = R Phi(T/2, 0)`
+//! ([`StroboscopicMap::half_map_with_jacobian`]). A cycle that is its own mirror image half a
+//! period later is a fixed point of `Q` (with a winding: `Q(y) = y + k pi e_theta`); its `P`
+//! multipliers are the squares of its `Q` multipliers, so a `Q` multiplier through `-1` is a
+//! `P` multiplier through `+1` that is *not* a fold but a symmetry-breaking pitchfork.
+//!
 //! Angles: the shape is symmetric under `theta -> theta + pi`, so states are compared with
 //! theta modulo pi ([`state_distance`]); trajectories keep theta unwrapped.
 //!
@@ -19,9 +33,10 @@
 //! 1 at the fold, while the variational equations give `Phi` to the integrator's relative
 //! tolerance in one run (instead of `N + 1`). Finite differences remain as a test oracle.
 
+use super::error::AnalysisError;
 use crate::error::IntegrateError;
-use crate::integrate::Method;
-use crate::model::{DomainViolation, VectorField};
+use crate::integrate::Integrator;
+use crate::model::{DomainViolation, ShearProtocol, VectorField};
 use std::f64::consts::PI;
 
 /// Index of the `theta` component of a model's state (the last one for every model).
@@ -62,15 +77,18 @@ pub fn state_distance<const N: usize>(a: &[f64; N], b: &[f64; N], theta_idx: usi
         .fold(0.0, f64::max)
 }
 
-/// The stroboscopic map of one model under periodic shear.
+/// The stroboscopic map of one model under periodic shear (or its `m`-th iterate, see
+/// [`StroboscopicMap::iterated`]).
 #[derive(Debug, Clone, Copy)]
-pub struct StroboscopicMap<'a, const N: usize, M: VectorField<N>> {
-    /// The model (its shear must be periodic).
+pub struct StroboscopicMap<'a, const N: usize, M: VectorField<N>, I: Integrator> {
+    /// The model (its shear is periodic).
     pub model: &'a M,
     /// The integrator.
-    pub method: &'a Method,
-    /// The shear period `1/f`.
+    pub method: &'a I,
+    /// The time one application of the map spans: `m/f` (`m = 1` unless iterated).
     pub period: f64,
+    /// The shear protocol the period was taken from.
+    pub shear: ShearProtocol,
     /// Index of theta in the state.
     pub theta_idx: usize,
 }
@@ -84,16 +102,57 @@ pub struct Dense<const N: usize> {
     pub y: Vec<[f64; N]>,
 }
 
-impl<'a, const N: usize, M: VectorField<N>> StroboscopicMap<'a, N, M> {
-    /// The map of `model` with shear period `period = 1/f` (the caller has checked that the
-    /// shear is periodic: `period` finite and positive).
-    pub fn new(model: &'a M, method: &'a Method, period: f64) -> Self {
-        Self {
+impl<'a, const N: usize, M: VectorField<N>, I: Integrator> StroboscopicMap<'a, N, M, I> {
+    /// The period map of `model` integrated by `method`; the period `1/f` is the model's
+    /// shear period. Fails when the model has no oscillating shear.
+    pub fn new(model: &'a M, method: &'a I) -> Result<Self, AnalysisError> {
+        let shear = model.shear();
+        let period = shear
+            .and_then(|s| s.period())
+            .filter(|p| p.is_finite() && *p > 0.0)
+            .ok_or(AnalysisError::NotPeriodic { shear })?;
+        Ok(Self {
             model,
             method,
             period,
+            shear: shear.expect("checked above"),
             theta_idx: theta_index(model),
+        })
+    }
+
+    /// The `m`-th iterate `P^m` as a map of its own (period `m/f`; a period-`m` cycle of `P`
+    /// is a fixed point of it). `m = 0` is taken as 1.
+    pub fn iterated(mut self, m: usize) -> Self {
+        self.period = m.max(1) as f64 / self.shear.frequency;
+        self
+    }
+
+    /// Checks that the half-period map `Q` is defined: zero mean shear (module docs).
+    pub fn check_symmetric(&self) -> Result<(), AnalysisError> {
+        if self.shear.mean == 0.0 {
+            Ok(())
+        } else {
+            Err(AnalysisError::NotSymmetric {
+                mean: self.shear.mean,
+            })
         }
+    }
+
+    /// The symmetric half-period map `Q(y) = R Phi(T/2, 0) y` with `R: theta -> -theta`, and
+    /// its Jacobian `R D Phi(T/2, 0)` (module docs; `T = 1/f`, whatever [`Self::iterated`]
+    /// set). Fails with [`AnalysisError::NotSymmetric`] at non-zero mean shear.
+    pub fn half_map_with_jacobian(
+        &self,
+        y0: [f64; N],
+    ) -> Result<([f64; N], [[f64; N]; N]), AnalysisError> {
+        self.check_symmetric()?;
+        let (mut y, mut jac) = self.flow_with_jacobian(y0, 0.5 / self.shear.frequency)?;
+        let ti = self.theta_idx;
+        y[ti] = -y[ti];
+        for c in 0..N {
+            jac[ti][c] = -jac[ti][c];
+        }
+        Ok((y, jac))
     }
 
     /// `y0` followed by the states at `t = n T`, `n = 1..=periods` (so `periods + 1` states).
@@ -143,9 +202,18 @@ impl<'a, const N: usize, M: VectorField<N>> StroboscopicMap<'a, N, M> {
         y0: [f64; N],
         p: usize,
     ) -> Result<([f64; N], [[f64; N]; N]), IntegrateError> {
+        self.flow_with_jacobian(y0, p.max(1) as f64 * self.period)
+    }
+
+    /// The flow `Phi(stop, 0) y0` and its Jacobian from the variational equations.
+    fn flow_with_jacobian(
+        &self,
+        y0: [f64; N],
+        stop: f64,
+    ) -> Result<([f64; N], [[f64; N]; N]), IntegrateError> {
         match N {
-            1 => self.variational::<2>(y0, p),
-            2 => self.variational::<6>(y0, p),
+            1 => self.variational::<2>(y0, stop),
+            2 => self.variational::<6>(y0, stop),
             _ => Err(IntegrateError::InvalidSetting {
                 field: "state dimension",
                 value: N.to_string(),
@@ -158,7 +226,7 @@ impl<'a, const N: usize, M: VectorField<N>> StroboscopicMap<'a, N, M> {
     fn variational<const K: usize>(
         &self,
         y0: [f64; N],
-        p: usize,
+        stop: f64,
     ) -> Result<([f64; N], [[f64; N]; N]), IntegrateError> {
         debug_assert_eq!(K, N + N * N);
         let var = Variational::<N, M> { model: self.model };
@@ -174,7 +242,6 @@ impl<'a, const N: usize, M: VectorField<N>> StroboscopicMap<'a, N, M> {
                 }
             }
         });
-        let stop = p.max(1) as f64 * self.period;
         let sol = self.method.integrate::<K, _>(&var, 0.0, z0, &[stop])?;
         let z = sol.y[0];
         let y: [f64; N] = std::array::from_fn(|i| z[i]);
@@ -276,6 +343,10 @@ impl<const N: usize, const K: usize, M: VectorField<N>> VectorField<K> for Varia
         let base = self.model.names();
         std::array::from_fn(|i| if i < N { base[i] } else { "phi" })
     }
+
+    fn shear(&self) -> Option<ShearProtocol> {
+        self.model.shear()
+    }
 }
 
 /// Eigenvalues `(re, im)` of a 1x1 or 2x2 matrix (the Floquet multipliers of a fixed point
@@ -348,8 +419,8 @@ mod tests {
             },
             ShearProtocol::oscillatory(1.0, 0.25),
         );
-        let method = Method::Adaptive(Diffsol::new(Scheme::Tsit45, 1e-12, 1e-14));
-        let map = StroboscopicMap::new(&model, &method, 4.0);
+        let method = Diffsol::new(Scheme::Tsit45, 1e-12, 1e-14);
+        let map = StroboscopicMap::new(&model, &method).unwrap();
         let y0 = [0.3, -0.2];
         let (y, jac) = map.map_with_jacobian(y0, 1).unwrap();
         let direct = map.map(y0).unwrap();

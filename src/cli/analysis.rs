@@ -1,16 +1,21 @@
 //! The analysis subcommands: `attractors`, `strobe-fixed-points`, `rotation-number`, `fold`,
-//! `steady-boundaries`. Each prints one JSON document on stdout.
+//! `bifurcations`, `steady-boundaries`. Each prints one JSON document on stdout.
 
 use super::{output, Failure};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
+use vesicle_ks::analysis::attractors::classify_cycle;
 use vesicle_ks::analysis::attractors::{
     find_attractors, initial_angles, initial_state, AttractorOptions,
 };
+use vesicle_ks::analysis::bifurcation::{
+    cycle_options, follow_cycle, second_cycle_bifurcation, second_cycle_point,
+};
+use vesicle_ks::analysis::continuation::ContinuationOptions;
 use vesicle_ks::analysis::fixed_points::{find_fixed_points, SearchOptions};
-use vesicle_ks::analysis::fold::{second_cycle_fold, FoldOptions};
+use vesicle_ks::analysis::fold::alpha_bounds;
 use vesicle_ks::analysis::mean_shear::rotation_number;
 use vesicle_ks::analysis::strobe::StroboscopicMap;
 use vesicle_ks::analysis::{default_method, steady};
@@ -165,8 +170,7 @@ pub fn attractors(
             model: &M,
             _y0: [f64; N],
         ) -> serde_json::Value {
-            let period = self.shear.period().expect("checked periodic");
-            let map = StroboscopicMap::new(model, &self.scene.method, period);
+            let map = StroboscopicMap::new(model, &self.scene.method).expect("checked periodic");
             let init: Vec<(f64, [f64; N])> = initial_angles(self.n)
                 .into_iter()
                 .map(|x| {
@@ -213,14 +217,12 @@ pub fn fixed_points(o: &SceneOverrides, seeds: usize) -> Result<(), Failure> {
         )));
     }
     let scene = o.scene()?;
-    let shear = scene.spec.shear();
     let opts = SearchOptions {
         seeds_theta: seeds,
         ..SearchOptions::default()
     };
     struct V<'a> {
         scene: &'a Scene,
-        shear: ShearProtocol,
         opts: SearchOptions,
     }
     impl ModelVisitor for V<'_> {
@@ -230,11 +232,7 @@ pub fn fixed_points(o: &SceneOverrides, seeds: usize) -> Result<(), Failure> {
             model: &M,
             _y0: [f64; N],
         ) -> serde_json::Value {
-            let map = StroboscopicMap::new(
-                model,
-                &self.scene.method,
-                self.shear.period().expect("checked periodic"),
-            );
+            let map = StroboscopicMap::new(model, &self.scene.method).expect("checked periodic");
             let alpha0 = self
                 .scene
                 .spec
@@ -252,7 +250,6 @@ pub fn fixed_points(o: &SceneOverrides, seeds: usize) -> Result<(), Failure> {
     }
     let mut doc = scene.visit(V {
         scene: &scene,
-        shear,
         opts,
     });
     if let Some(obj) = doc.as_object_mut() {
@@ -275,27 +272,20 @@ pub fn rotation(o: &SceneOverrides, transient: usize, periods: usize) -> Result<
         return Err(Failure::invalid("invalid --periods / --transient-periods: allowed 1 <= periods <= 1e7, transient <= 1e7"));
     }
     let scene = o.scene()?;
-    let shear = scene.spec.shear();
     struct V<'a> {
         scene: &'a Scene,
-        shear: ShearProtocol,
         transient: usize,
         periods: usize,
     }
     impl ModelVisitor for V<'_> {
         type Output = Result<f64, vesicle_ks::error::IntegrateError>;
         fn visit<const N: usize, M: VectorField<N>>(self, model: &M, y0: [f64; N]) -> Self::Output {
-            let map = StroboscopicMap::new(
-                model,
-                &self.scene.method,
-                self.shear.period().expect("checked periodic"),
-            );
+            let map = StroboscopicMap::new(model, &self.scene.method).expect("checked periodic");
             rotation_number(&map, y0, self.transient, self.periods)
         }
     }
     let rho = scene.visit(V {
         scene: &scene,
-        shear,
         transient,
         periods,
     })?;
@@ -315,24 +305,118 @@ pub fn rotation(o: &SceneOverrides, transient: usize, periods: usize) -> Result<
 pub fn fold(eta: f64, amplitude: f64, precision: f64) -> Result<(), Failure> {
     check_positive("eta", eta, 1e6)?;
     check_positive("amplitude", amplitude, 1e4)?;
-    if !(precision.is_finite() && (1e-8..=0.1).contains(&precision)) {
+    if !(precision.is_finite() && (1e-10..=0.1).contains(&precision)) {
         return Err(Failure::invalid(format!(
-            "invalid --precision = {precision}: allowed 1e-8 <= precision <= 0.1"
+            "invalid --precision = {precision}: allowed 1e-10 <= precision <= 0.1"
         )));
     }
     let method = default_method();
-    let opts = FoldOptions {
-        precision,
-        ..FoldOptions::default()
+    let opts = ContinuationOptions {
+        locate_tol: precision,
+        ..cycle_options()
     };
-    let fold = second_cycle_fold(eta, amplitude, &method, &opts);
-    let mut doc = serde_json::to_value(&fold).expect("serialisable");
-    if let Some(obj) = doc.as_object_mut() {
-        obj.insert("eta_in".into(), eta.into());
-        obj.insert("amplitude".into(), amplitude.into());
-        obj.insert("mean".into(), 0.0.into());
-        obj.insert("integrator".into(), super::output::integrator_doc(&method));
+    let found = second_cycle_bifurcation(eta, amplitude, &method, 1e-3, &opts);
+    let doc = serde_json::json!({
+        "eta_in": eta,
+        "amplitude": amplitude,
+        "mean": 0.0,
+        "frequency": found.frequency(),
+        "first_destabilising_event": found.first,
+        "start_frequency": found.branch.as_ref().map(|b| b.start_frequency),
+        "map": found.branch.as_ref().map(|b| b.map),
+        "events": found.branch.as_ref().map(|b| &b.branch.events),
+        "branch_end": found.branch.as_ref().map(|b| b.branch.end),
+        "convention": "frequency = the first bifurcation in decreasing f at which the second cycle stops being stable; null with no cycle found at f = 0.25..2 or no event down to f = 0.001",
+        "integrator": super::output::integrator_doc(&method),
+    });
+    output::write_json(&doc, None)
+}
+
+/// `vesicle bifurcations`: every stable cycle (fixed point of `P`) found at `from` is
+/// continued to `to` and every event along its branch is listed.
+pub fn bifurcations(
+    eta: f64,
+    amplitude: f64,
+    mean: f64,
+    from: Option<f64>,
+    to: f64,
+) -> Result<(), Failure> {
+    check_positive("eta", eta, 1e6)?;
+    check_positive("amplitude", amplitude, 1e4)?;
+    if !(mean.is_finite() && mean.abs() <= 1e4) {
+        return Err(Failure::invalid(format!(
+            "invalid --mean = {mean}: allowed |mean| <= 1e4"
+        )));
     }
+    for (name, f) in [("from", from.unwrap_or(1.0)), ("to", to)] {
+        if !(f.is_finite() && (1e-4..=100.0).contains(&f)) {
+            return Err(Failure::invalid(format!(
+                "invalid --{name} = {f}: allowed 1e-4 <= f <= 100"
+            )));
+        }
+    }
+    let method = default_method();
+    let family = |f: f64| {
+        vesicle_ks::model::Deformable::new(
+            PaperFitV09,
+            vesicle_ks::model::Viscosities {
+                eta_in: eta,
+                eta_mb: 0.0,
+            },
+            ShearProtocol {
+                mean,
+                amplitude,
+                frequency: f,
+            },
+        )
+    };
+    let from = from.unwrap_or_else(|| {
+        [0.25, 0.5, 1.0, 2.0]
+            .into_iter()
+            .find(|&f| mean == 0.0 && second_cycle_point(eta, amplitude, f, &method).is_some())
+            .unwrap_or(0.25)
+    });
+    let model = family(from);
+    let map = StroboscopicMap::new(&model, &method).map_err(|e| Failure::invalid(e.to_string()))?;
+    let fps = find_fixed_points(
+        &map,
+        PaperFitV09.alpha_rest(),
+        alpha_bounds(),
+        &SearchOptions::default(),
+    );
+    let opts = cycle_options();
+    let branches: Vec<serde_json::Value> = fps
+        .iter()
+        .filter(|p| p.stable)
+        .map(|p| {
+            let mut b = follow_cycle(&family, &method, p, 1, (from, to), &opts);
+            let spp = 200;
+            b.class = map.dense([p.state[0], p.state[1]], 1, spp).ok().map(|d| {
+                let theta: Vec<f64> = d.y.iter().map(|s| s[1]).collect();
+                classify_cycle(&theta, spp, 1, p.winding, &model.shear)
+            });
+            serde_json::json!({
+                "class": b.class,
+                "map": b.map,
+                "winding": b.winding,
+                "start": p,
+                "events": b.branch.events,
+                "first_destabilising_event": b.first_destabilising(),
+                "end": b.branch.end,
+                "points": b.branch.points.len(),
+            })
+        })
+        .collect();
+    let doc = serde_json::json!({
+        "eta_in": eta,
+        "amplitude": amplitude,
+        "mean": mean,
+        "from": from,
+        "to": to,
+        "branches": branches,
+        "convention": "one branch per stable fixed point of P found at `from`; parameter = f; spectrum = multipliers of the map followed (symmetric_half: Q, whose squares are the multipliers of P)",
+        "integrator": super::output::integrator_doc(&method),
+    });
     output::write_json(&doc, None)
 }
 

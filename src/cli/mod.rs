@@ -129,7 +129,7 @@ enum Command {
         #[arg(long, default_value_t = 1000)]
         periods: usize,
     },
-    /// Saddle-node frequency of the second limit cycle (around theta = -pi/2), zero mean shear (JSON).
+    /// Where the second limit cycle (around theta = -pi/2, zero mean shear) stops being an attractor: the first destabilising bifurcation along its branch in decreasing f, with its type (JSON).
     Fold {
         /// Viscosity contrast eta_in*.
         #[arg(long)]
@@ -137,9 +137,27 @@ enum Command {
         /// Shear amplitude gamma_0*.
         #[arg(long)]
         amplitude: f64,
-        /// Bracket half-width on f* at which the continuation stops.
+        /// Arclength bracket (in ln f*) to which each event is located.
         #[arg(long, default_value_t = 1e-5)]
         precision: f64,
+    },
+    /// Every bifurcation along the branches of the stable cycles found at --from, continued to --to (pseudo-arclength in ln f; JSON).
+    Bifurcations {
+        /// Viscosity contrast eta_in*.
+        #[arg(long)]
+        eta: f64,
+        /// Shear amplitude gamma_0*.
+        #[arg(long)]
+        amplitude: f64,
+        /// Mean shear rate gamma_m* (0: the symmetric half-period map is used for symmetric cycles).
+        #[arg(long, default_value_t = 0.0)]
+        mean: f64,
+        /// Starting frequency (default: the first of 0.25, 0.5, 1, 2 with a second limit cycle at zero mean shear, else 0.25).
+        #[arg(long)]
+        from: Option<f64>,
+        /// Final frequency.
+        #[arg(long, default_value_t = 1e-3)]
+        to: f64,
     },
     /// Compute one figure of the paper and write NAME.png, .svg and .json (see `vesicle reproduce`).
     Figure {
@@ -438,6 +456,13 @@ fn dispatch(command: Command) -> Result<(), Failure> {
             amplitude,
             precision,
         } => analysis::fold(eta, amplitude, precision),
+        Command::Bifurcations {
+            eta,
+            amplitude,
+            mean,
+            from,
+            to,
+        } => analysis::bifurcations(eta, amplitude, mean, from, to),
         Command::SteadyBoundaries { shear, precision } => {
             analysis::steady_boundaries(shear, precision)
         }

@@ -57,7 +57,7 @@ pub(super) fn fig10(_tick: &(dyn Fn() + Sync)) -> FigureOutput {
     for (k, &r) in [0.1, 0.15].iter().enumerate() {
         let f = 10.0 * r;
         let m = model(8.0, 10.0, 5.0, f);
-        let map = StroboscopicMap::new(&m, &method, 1.0 / f);
+        let map = StroboscopicMap::new(&m, &method).expect("oscillatory shear");
         if let Ok(pts) = return_map(&map, [0.325, 0.0], 300, 400) {
             // Reduce theta_n to [-1/2, 1/2) and shift theta_{n+1} by the same multiple of pi.
             let (x, y): (Vec<f64>, Vec<f64>) = pts
@@ -87,18 +87,44 @@ pub(super) fn fig10(_tick: &(dyn Fn() + Sync)) -> FigureOutput {
     // the map stiff; the TB cycles here have alpha > 0.1.
     let bounds = (0.05, alpha_bounds().1);
     for (label, paper, centre, rotation, lo_p, hi_p) in [
-        ("f_TB = f (rho = -1/2)", "0.1522 < f/gamma_m < 0.1542", 0.1532, (-1i64, 2usize), 0.1522, 0.1542),
-        ("f_TB = 2 f (rho = -1)", "0.0764 < f/gamma_m < 0.0768", 0.0766, (-1, 1), 0.0764, 0.0768),
+        (
+            "f_TB = f (rho = -1/2)",
+            "0.1522 < f/gamma_m < 0.1542",
+            0.1532,
+            (-1i64, 2usize),
+            0.1522,
+            0.1542,
+        ),
+        (
+            "f_TB = 2 f (rho = -1)",
+            "0.0764 < f/gamma_m < 0.0768",
+            0.0766,
+            (-1, 1),
+            0.0764,
+            0.0768,
+        ),
     ] {
-        let w = locking_window(&fam, &method, 10.0 * centre, [0.3, 0.0], rotation, 600, bounds, 1e-7);
-        let edges = w.as_ref().ok().and_then(|w| Some((w.low.frequency? / 10.0, w.high.frequency? / 10.0)));
+        let w = locking_window(
+            &fam,
+            &method,
+            10.0 * centre,
+            [0.3, 0.0],
+            rotation,
+            600,
+            bounds,
+            1e-7,
+        );
+        let edges = w
+            .as_ref()
+            .ok()
+            .and_then(|w| Some((w.low.frequency? / 10.0, w.high.frequency? / 10.0)));
         claims.push(Claim::new(
             &format!("Sec. VI: locking window {label}"),
             paper,
             match (&w, edges) {
                 (_, Some((a, b))) => format!("{} < f/gamma_m < {} (width {:.1e})", fx(a, 5), fx(b, 5), b - a),
                 (Ok(w), None) => format!("locked at the centre; edges not found ({}; {})", w.low.status, w.high.status),
-                (Err(e), _) => e.clone(),
+                (Err(e), _) => e.to_string(),
             },
             "eta = 8, gamma_m = 10, gamma_0 = 5",
             edges.is_some_and(|(a, b)| (a - lo_p).abs() < 2e-4 && (b - hi_p).abs() < 2e-4),
@@ -240,7 +266,7 @@ pub(super) fn fig11(tick: &(dyn Fn() + Sync)) -> FigureOutput {
             .par_iter()
             .map(|&g0| {
                 let m = model(1.0, 2.0, g0, f);
-                let map = StroboscopicMap::new(&m, &method, 1.0 / f);
+                let map = StroboscopicMap::new(&m, &method).expect("oscillatory shear");
                 let r = crate::analysis::response::measure(
                     &map,
                     &m.shear,

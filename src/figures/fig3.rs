@@ -1,12 +1,15 @@
 //! Fig. 3: (a) phase diagram at zero mean shear: the steady-flow boundaries (gamma* =
 //! gamma_0*) as lines and the class of the oscillatory-flow attractor reached from
-//! (0.325, 0) at f* = 0.02 as points; (b) the saddle-node lines of the second limit cycle.
+//! (0.325, 0) at f* = 0.02 as points; (b) the frequency below which the second limit cycle
+//! is no longer an attractor: the first destabilising bifurcation along its branch (fold or
+//! symmetry-breaking pitchfork, [`crate::analysis::bifurcation`]), each point marked by type.
 
 use super::{fx, model, Claim, FigureOutput};
 use crate::analysis::attractors::{
     classify_cycle, converge, ConvergenceOptions, CycleClass, Outcome,
 };
-use crate::analysis::fold::{second_cycle_fold, FoldOptions};
+use crate::analysis::bifurcation::{cycle_options, second_cycle_bifurcation, SecondCycle};
+use crate::analysis::continuation::{BifurcationKind, Event, LostReason};
 use crate::analysis::strobe::StroboscopicMap;
 use crate::analysis::{default_method, steady};
 use crate::figure::{Figure, Panel, Series};
@@ -46,7 +49,7 @@ pub(super) fn fig3a(tick: &(dyn Fn() + Sync)) -> FigureOutput {
         .par_iter()
         .map(|&(g0, eta)| {
             let m = model(eta, 0.0, g0, f);
-            let map = StroboscopicMap::new(&m, &method, 1.0 / f);
+            let map = StroboscopicMap::new(&m, &method).expect("oscillatory shear");
             let conv = ConvergenceOptions {
                 max_periods: 600,
                 ..ConvergenceOptions::default()
@@ -122,51 +125,95 @@ pub(super) fn fig3a(tick: &(dyn Fn() + Sync)) -> FigureOutput {
     (fig, claims)
 }
 
+/// The type label of the first destabilising event of a second cycle.
+fn event_label(s: &SecondCycle) -> &'static str {
+    match &s.first {
+        Some(Event::Bifurcation(b)) => match b.kind {
+            BifurcationKind::Fold => "fold",
+            BifurcationKind::SymmetryBreakingPitchfork => "pitchfork",
+            BifurcationKind::NeimarkSacker => "Neimark-Sacker",
+            BifurcationKind::PeriodDoubling => "period doubling",
+            _ => "other",
+        },
+        Some(Event::Lost {
+            reason: LostReason::ReachesSphere { .. },
+            ..
+        }) => "reaches sphere",
+        Some(Event::Lost { .. }) => "lost",
+        None if s.branch.is_none() => "no cycle",
+        None => "none",
+    }
+}
+
 pub(super) fn fig3b(tick: &(dyn Fn() + Sync)) -> FigureOutput {
     let etas = [0.5, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0];
     let method = default_method();
-    // precision 1e-6 (absolute): the folds reach f ~ 0.01, where a coarser bracket lets the
-    // continuation stall on a failed corrector and report a spurious fold (at 1e-4 it did for
-    // eta >= 6, gamma_0 = 1, whose branch in fact continues below f = 0.001). A branch whose
-    // node lost stability before it ended gives no frequency (gamma_0 = 10, eta = 6).
-    let opts = FoldOptions {
-        precision: 1e-6,
-        ..FoldOptions::default()
-    };
-    let mut panel = Panel::new("(b) bifurcation to two limit cycles", "η_in*", "f_γ*");
+    let opts = cycle_options();
+    let f_min = 1e-3;
+    let mut panel = Panel::new(
+        "(b) second limit cycle: first destabilising bifurcation",
+        "η_in*",
+        "f_γ*",
+    );
     panel.log_y = true;
     let mut claims = Vec::new();
+    let mut marks: Vec<(&'static str, f64, f64)> = Vec::new();
     for (k, &g0) in [0.1, 1.0, 10.0].iter().enumerate() {
-        let folds: Vec<Option<f64>> = etas
+        let found: Vec<SecondCycle> = etas
             .par_iter()
             .map(|&eta| {
-                let r = second_cycle_fold(eta, g0, &method, &opts).frequency;
+                let r = second_cycle_bifurcation(eta, g0, &method, f_min, &opts);
                 tick();
                 r
             })
             .collect();
-        let fs: Vec<f64> = folds.iter().map(|f| f.unwrap_or(f64::NAN)).collect();
-        let decreasing = fs
-            .windows(2)
-            .filter(|w| w[0].is_finite() && w[1].is_finite())
-            .all(|w| w[1] <= w[0] * 1.05);
+        let fs: Vec<f64> = found
+            .iter()
+            .map(|s| s.frequency().unwrap_or(f64::NAN))
+            .collect();
+        for (s, f) in found.iter().zip(&fs) {
+            if f.is_finite() {
+                marks.push((event_label(s), s.eta_in, *f));
+            }
+        }
+        let listing = etas
+            .iter()
+            .zip(found.iter().zip(&fs))
+            .map(|(e, (s, f))| {
+                if f.is_finite() {
+                    format!("{e}: {} ({})", fx(*f, 4), event_label(s))
+                } else {
+                    format!("{e}: {}", event_label(s))
+                }
+            })
+            .collect::<Vec<_>>()
+            .join(", ");
         if g0 == 1.0 {
+            let decreasing = fs
+                .windows(2)
+                .filter(|w| w[0].is_finite() && w[1].is_finite())
+                .all(|w| w[1] <= w[0] * 1.05);
             claims.push(Claim::new(
                 "Sec. IV: the bifurcation frequency decreases with increasing eta_in",
                 "decreasing",
-                format!(
-                    "f_c(eta = {}) = {}",
-                    etas.iter().map(|e| e.to_string()).collect::<Vec<_>>().join(", "),
-                    fs.iter()
-                        .map(|f| if f.is_finite() { fx(*f, 4) } else { "none".into() })
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
+                format!("f_c (type) at eta = {listing}"),
                 "gamma_0 = 1, eta = 0.5..8",
                 decreasing,
-                "fold continuation of the node around -pi/2 (bracket 1e-6); agree = non-increasing (within 5%) over the etas with a fold; none = no saddle-node of a stable node above f = 0.001 (the branch continues below it, or the node followed has lost stability on the way: `vesicle fold` says which)",
+                "pseudo-arclength continuation of the cycle around -pi/2 (as a fixed point of the symmetric half-period map Q when symmetric) down to f = 0.001; f_c = the first event where it stops being stable, with its type (fold: Q multiplier +1; pitchfork: Q multiplier -1, symmetry-breaking); agree = non-increasing (within 5%) over the etas with an event; none = stable down to f = 0.001; `vesicle bifurcations` lists every event",
             ));
         }
+        let kinds: Vec<&str> = found.iter().map(event_label).collect();
+        let all_folds = kinds
+            .iter()
+            .all(|k| *k == "fold" || *k == "none" || *k == "no cycle");
+        claims.push(Claim::new(
+            &format!("Fig. 3b: the lines are saddle-node bifurcations (gamma_0 = {g0})"),
+            "saddle-node",
+            listing,
+            &format!("gamma_0 = {g0}, eta = 0.5..8"),
+            all_folds,
+            "type of the first destabilising event of the second cycle from the continuation's test functions; agree = every located event is a fold (reaches sphere: the stable cycle's orbit touches alpha = 0, the model's singular boundary, and the branch ends there without a multiplier on the unit circle; a pitchfork means the paper's saddle-node line is a symmetry-breaking pitchfork there, where two asymmetric saddles meet the symmetric node)",
+        ));
         let label = format!("γ̇_0* = {g0}");
         let s = if k == 1 {
             Series::line(label, etas.to_vec(), fs)
@@ -176,10 +223,28 @@ pub(super) fn fig3b(tick: &(dyn Fn() + Sync)) -> FigureOutput {
         // the paper's colours: green gamma_0 = 0.1, red 1, blue 10
         panel = panel.with(s.color([2, 1, 0][k]));
     }
+    for (label, color) in [
+        ("fold", 3),
+        ("pitchfork", 4),
+        ("Neimark-Sacker", 5),
+        ("reaches sphere", 6),
+    ] {
+        let pts: Vec<&(&str, f64, f64)> = marks.iter().filter(|m| m.0 == label).collect();
+        if !pts.is_empty() {
+            panel = panel.with(
+                Series::points(
+                    format!("{label} (first destabilising event)"),
+                    pts.iter().map(|m| m.1).collect(),
+                    pts.iter().map(|m| m.2).collect(),
+                )
+                .color(color),
+            );
+        }
+    }
     (
         Figure::new(
             "fig3b",
-            "Fig. 3b: saddle-node frequency of the second limit cycle vs eta_in",
+            "Fig. 3b: frequency below which the second limit cycle is no attractor, vs eta_in (marker = bifurcation type)",
             1,
         )
         .with(panel),

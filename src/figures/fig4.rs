@@ -36,7 +36,7 @@ pub(super) fn fig4(name: &str, sets: &[(f64, f64)], tick: &(dyn Fn() + Sync)) ->
         let mut second_at: Vec<(f64, bool)> = Vec::new();
         for &f in &freqs {
             let m = model(eta, 0.0, g0, f);
-            let map = StroboscopicMap::new(&m, &method, 1.0 / f);
+            let map = StroboscopicMap::new(&m, &method).expect("oscillatory shear");
             let init: Vec<(f64, [f64; 2])> = thetas.iter().map(|&x| (x, [0.325, x * PI])).collect();
             let mut opts = AttractorOptions::default();
             opts.convergence.max_periods = 1500;
@@ -50,7 +50,10 @@ pub(super) fn fig4(name: &str, sets: &[(f64, f64)], tick: &(dyn Fn() + Sync)) ->
                     CLASSES
                         .iter()
                         .position(|(k, _)| *k == c)
-                        .map_or(CLASSES.len(), |i| if later { CLASSES.len() + 1 + i } else { i })
+                        .map_or(
+                            CLASSES.len(),
+                            |i| if later { CLASSES.len() + 1 + i } else { i },
+                        )
                 } else {
                     CLASSES.len()
                 };

@@ -17,7 +17,7 @@ pub(super) fn fig5a() -> FigureOutput {
     let f = 0.25;
     let m = model(1.0, 0.0, 1.0, f);
     let method = default_method();
-    let map = StroboscopicMap::new(&m, &method, 1.0 / f);
+    let map = StroboscopicMap::new(&m, &method).expect("oscillatory shear");
     let mut panel = Panel::new(
         "(a) (γ̇_0*, η_in*) = (1, 1), f_γ* = 0.25, t = n/f_γ",
         "θ/π",
@@ -160,7 +160,7 @@ pub(super) fn fig5de() -> FigureOutput {
     let mut fixed = Vec::new();
     for (k, &(g0, eta)) in [(3.0, 1.0), (6.0, 10.0), (8.0, 1.0)].iter().enumerate() {
         let m = model(eta, 0.0, g0, f);
-        let map = StroboscopicMap::new(&m, &method, 1.0 / f);
+        let map = StroboscopicMap::new(&m, &method).expect("oscillatory shear");
         let init: Vec<(f64, [f64; 2])> = initial_angles(16)
             .into_iter()
             .map(|x| (x, [0.325, x * PI]))

@@ -195,7 +195,7 @@ pub(super) fn fig9(tick: &(dyn Fn() + Sync)) -> FigureOutput {
     let mut claims = Vec::new();
     for &f in &[0.01, 0.02] {
         let m = model(6.0, 0.0, 10.0, f);
-        let map = StroboscopicMap::new(&m, &method, 1.0 / f);
+        let map = StroboscopicMap::new(&m, &method).expect("oscillatory shear");
         // 48 angles: the second SW cycle at f = 0.01 has a basin of ~4% of the initial angles
         // (two of 48), which a coarser grid misses
         let init: Vec<(f64, [f64; 2])> = initial_angles(48)

@@ -136,7 +136,11 @@ pub enum BuildError {
 
 /// Computes one figure by name. `quick` (Figs. 12-13 only) uses fewer ensemble paths and a
 /// shorter Peclet range, for a quick look; `tick` is called as work is done (progress).
-pub fn build(name: &str, quick: bool, tick: &(dyn Fn() + Sync)) -> Result<FigureOutput, BuildError> {
+pub fn build(
+    name: &str,
+    quick: bool,
+    tick: &(dyn Fn() + Sync),
+) -> Result<FigureOutput, BuildError> {
     Ok(match name {
         "2a" => fig2::fig2a(tick),
         "2b" => fig2::fig2b(),
@@ -204,7 +208,7 @@ pub(crate) fn trace(
 ) -> Option<CycleTrace> {
     let method = default_method();
     let f = m.shear.frequency;
-    let map = StroboscopicMap::new(m, &method, 1.0 / f);
+    let map = StroboscopicMap::new(m, &method).expect("oscillatory shear");
     let conv = ConvergenceOptions {
         max_periods: 3000,
         ..ConvergenceOptions::default()

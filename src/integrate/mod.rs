@@ -70,8 +70,9 @@ pub struct Solution<const N: usize> {
 }
 
 /// An ODE integrator. `stops` must be sorted, strictly increasing and `>= t0`; a stop equal
-/// to `t0` returns the initial state.
-pub trait Integrator {
+/// to `t0` returns the initial state. `Sync` so that the analyses can share one integrator
+/// across threads.
+pub trait Integrator: Sync {
     /// Registry name.
     fn name(&self) -> &'static str;
     /// Integrates `model` from `(t0, y0)` and returns the state at every stop time.
@@ -201,6 +202,21 @@ impl Method {
             Method::Adaptive(m) => m.integrate(model, t0, y0, stops),
             Method::Explicit(m) => m.integrate(model, t0, y0, stops),
         }
+    }
+}
+
+impl Integrator for Method {
+    fn name(&self) -> &'static str {
+        Method::name(self)
+    }
+    fn integrate<const N: usize, M: VectorField<N>>(
+        &self,
+        model: &M,
+        t0: f64,
+        y0: [f64; N],
+        stops: &[f64],
+    ) -> Result<Solution<N>, IntegrateError> {
+        Method::integrate(self, model, t0, y0, stops)
     }
 }
 

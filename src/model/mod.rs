@@ -143,6 +143,13 @@ pub trait VectorField<const N: usize>: Sync {
     fn observe(&self, y: &[f64; N]) -> (f64, f64);
     /// Names of the state components, in order.
     fn names(&self) -> [&'static str; N];
+    /// The shear protocol `gamma(t)` driving the model, if it has one. The stroboscopic
+    /// analyses take their period `1/f` from it (one home for the frequency), so a model
+    /// that returns `None` (the default) cannot be given to
+    /// [`crate::analysis::strobe::StroboscopicMap::new`].
+    fn shear(&self) -> Option<ShearProtocol> {
+        None
+    }
 }
 
 /// The deformable KS model on `(alpha, theta)` (state order `[alpha, theta]`).
@@ -241,6 +248,10 @@ impl<S: ShapeFunctions> VectorField<2> for Deformable<S> {
     fn names(&self) -> [&'static str; 2] {
         ["alpha", "theta"]
     }
+
+    fn shear(&self) -> Option<ShearProtocol> {
+        Some(self.shear)
+    }
 }
 
 /// Which fixed-shape limit a [`FixedShape`] model is.
@@ -321,6 +332,9 @@ impl VectorField<1> for FixedShape {
     }
     fn names(&self) -> [&'static str; 1] {
         ["theta"]
+    }
+    fn shear(&self) -> Option<ShearProtocol> {
+        Some(self.shear)
     }
 }
 

@@ -17,7 +17,7 @@ proptest! {
     fn classification_invariant_under_pi_shift(theta_over_pi in -0.5f64..0.5, f in 0.08f64..0.3) {
         let model = deformable(1.0, 1.0, f);
         let method = default_method();
-        let map = StroboscopicMap::new(&model, &method, 1.0 / f);
+        let map = StroboscopicMap::new(&model, &method).expect("oscillatory shear");
         let init = vec![(theta_over_pi, [0.325, theta_over_pi * PI]), (theta_over_pi + 1.0, [0.325, (theta_over_pi + 1.0) * PI])];
         let t = find_attractors(&map, &model.shear, &init, &AttractorOptions::default(), &|| {});
         prop_assert_eq!(t.attractors.len(), 1, "{:?}", t.attractors);
@@ -29,7 +29,7 @@ proptest! {
     fn fractions_sum_to_one(n in 2usize..10, f in 0.05f64..0.4, eta in 0.5f64..8.0) {
         let model = deformable(eta, 1.0, f);
         let method = default_method();
-        let map = StroboscopicMap::new(&model, &method, 1.0 / f);
+        let map = StroboscopicMap::new(&model, &method).expect("oscillatory shear");
         let init: Vec<(f64, [f64; 2])> = initial_angles(n).into_iter().map(|x| (x, [0.325, x * PI])).collect();
         let mut opts = AttractorOptions::default();
         opts.convergence.max_periods = 300;
