@@ -56,14 +56,9 @@ fn shear(f: f64) -> ShearProtocol {
 /// of Fourier modes chosen and checked by [`FokkerPlanck::with_converged_modes`] (change of
 /// the density below `1e-8` when the modes are doubled, at most 3000 periods).
 fn periodic(kind: Kind, peclet: f64, f: f64) -> Fallible<(FokkerPlanck, FpState)> {
-    let (fp, state, _, _) = FokkerPlanck::with_converged_modes(
-        &model(kind, shear(f)),
-        1.0 / peclet,
-        peclet,
-        1e-8,
-        3000,
-    )
-    .map_err(|e| format!("Fokker-Planck at chi = {peclet}, f = {f}: {e}"))?;
+    let (fp, state, _, _) =
+        FokkerPlanck::with_converged_modes(&model(kind, shear(f)), 1.0 / peclet, peclet, 1e-8, 3000)
+            .map_err(|e| format!("Fokker-Planck at chi = {peclet}, f = {f}: {e}"))?;
     Ok((fp, state))
 }
 
@@ -409,10 +404,7 @@ pub(super) fn fig13(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOut
     let (i01, last) = (7, freqs_scan.len() - 1);
     let scan: Vec<f64> = freqs_scan
         .par_iter()
-        .map(|&f| {
-            periodic(Kind::Jeffery, 1000.0, f)
-                .map(|(_, s)| distribution::from_fourier(&s, 100).width)
-        })
+        .map(|&f| periodic(Kind::Jeffery, 1000.0, f).map(|(_, s)| distribution::from_fourier(&s, 100).width))
         .collect::<Fallible<_>>()?;
     tick();
     // the stationary state of steady shear at the same chi (its width here, its peak below)
@@ -454,10 +446,8 @@ pub(super) fn fig13(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOut
         let stops = [200.0, 205.0];
         let mut st = FpState::uniform(0.0, fp.modes);
         let mut fds = Vec::new();
-        fp.advance(&mut st, &stops, |_, s| {
-            fds.push(distribution::from_fourier(s, 200))
-        })
-        .map_err(|e| e.to_string())?;
+        fp.advance(&mut st, &stops, |_, s| fds.push(distribution::from_fourier(s, 200)))
+            .map_err(|e| e.to_string())?;
         let n = n_ens / 2;
         let ds = ensemble_at(Kind::Jeffery, 1000.0, 0.1, n, 20, 5e-3, &[0.0, 0.5], tick)?;
         for (k, (d, fd)) in ds.iter().zip(&fds).enumerate() {

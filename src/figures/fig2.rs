@@ -5,8 +5,8 @@ use super::{fx, Claim, FigureOutput};
 use crate::analysis::steady;
 use crate::figure::{Figure, Panel, Series};
 use crate::model::{
-    critical_viscosity, f0, f1, tank_treading_angle, tumbling_factor, PaperFitV09, ShapeFunctions,
-    Viscosities,
+    critical_viscosity, f0, f1, tank_treading_angle, tumbling_factor, PaperFitV09,
+    ShapeFunctions, Viscosities,
 };
 use std::f64::consts::PI;
 
@@ -98,9 +98,7 @@ fn lambda(v_star: f64, v: Viscosities) -> f64 {
 }
 
 /// The Lebedev parameters of Fig. 2a.
-const S_GRID: [f64; 12] = [
-    0.1, 0.3, 0.5, 1.0, 1.5, 2.0, 3.0, 5.0, 7.0, 10.0, 14.0, 20.0,
-];
+const S_GRID: [f64; 12] = [0.1, 0.3, 0.5, 1.0, 1.5, 2.0, 3.0, 5.0, 7.0, 10.0, 14.0, 20.0];
 
 /// Fig. 2a: steady-flow phase boundaries in the (S, Lambda) plane at V* = 0.85, 0.9, 0.95
 /// from the computed ellipsoid geometry; eta_in varied at eta_mb = 0 (upper lines) and eta_mb
@@ -144,11 +142,7 @@ pub(super) fn fig2a(tick: &(dyn Fn() + Sync)) -> FigureOutput {
             eta_mb: x,
         };
         for (family, range, fam) in [
-            (
-                "η_in",
-                (0.5, 40.0),
-                &interior as &(dyn Fn(f64) -> Viscosities + Sync),
-            ),
+            ("η_in", (0.5, 40.0), &interior as &(dyn Fn(f64) -> Viscosities + Sync)),
             ("η_mb", (0.0, 40.0), &membrane),
         ] {
             let rows: Vec<Option<(f64, f64)>> = S_GRID
@@ -184,17 +178,10 @@ pub(super) fn fig2a(tick: &(dyn Fn() + Sync)) -> FigureOutput {
                 low_s.push((v, tt[0], tb[0], lambda(v, interior(eta_c)), band));
                 // the first S of the grid with an SW window wider than twice that band
                 let first = (0..S_GRID.len()).find(|&i| tb[i] - tt[i] > 2.0 * band);
-                onset.push((
-                    v,
-                    first.map(|i| (if i > 0 { S_GRID[i - 1] } else { 0.0 }, S_GRID[i])),
-                ));
+                onset.push((v, first.map(|i| (if i > 0 { S_GRID[i - 1] } else { 0.0 }, S_GRID[i]))));
             }
             // one legend entry per V* (the caption says which line is which)
-            let l = if family == "η_in" {
-                format!("V* = {v}")
-            } else {
-                String::new()
-            };
+            let l = if family == "η_in" { format!("V* = {v}") } else { String::new() };
             panel = panel
                 .with(Series::dashed("", S_GRID.to_vec(), tt).color(k))
                 .with(Series::line(l, S_GRID.to_vec(), tb).color(k));
@@ -299,9 +286,7 @@ pub(super) fn fig2b() -> FigureOutput {
     use crate::model::geometry::{geometry_report, MAX_REDUCED_VOLUME, MIN_REDUCED_VOLUME};
     let n = 40;
     let vs: Vec<f64> = (0..=n)
-        .map(|i| {
-            MIN_REDUCED_VOLUME + (MAX_REDUCED_VOLUME - MIN_REDUCED_VOLUME) * i as f64 / n as f64
-        })
+        .map(|i| MIN_REDUCED_VOLUME + (MAX_REDUCED_VOLUME - MIN_REDUCED_VOLUME) * i as f64 / n as f64)
         .collect();
     let theta: Vec<Option<f64>> = vs
         .iter()
@@ -320,14 +305,7 @@ pub(super) fn fig2b() -> FigureOutput {
     let pi = Panel::new("(b, inset) vs Δ_S", "Δ_S", "θ/π")
         .with(Series::line("KS theory", deltas.clone(), th.clone()).color(1))
         .with(Series::dashed("π/4 − 0.35 √Δ_S (paper)", deltas.clone(), line(0.35)).color(3))
-        .with(
-            Series::dashed(
-                "π/4 − C_KS √Δ_S (exact KS limit)",
-                deltas.clone(),
-                line(c_ks()),
-            )
-            .color(0),
-        );
+        .with(Series::dashed("π/4 − C_KS √Δ_S (exact KS limit)", deltas.clone(), line(c_ks())).color(0));
     // numerical check of C_KS: (pi/4 - theta)/sqrt(Delta) at the two V* nearest 1,
     // extrapolated linearly in sqrt(Delta) (the next term is O(Delta))
     let ratio = |v: f64| {
@@ -387,14 +365,7 @@ pub(super) fn fits() -> FigureOutput {
         Err(e) => {
             return (
                 Figure::new("figfits", "V* = 0.9 fits vs geometry", 1),
-                vec![Claim::new(
-                    "fits",
-                    "-",
-                    format!("geometry failed: {e}"),
-                    "V* = 0.9",
-                    false,
-                    "",
-                )],
+                vec![Claim::new("fits", "-", format!("geometry failed: {e}"), "V* = 0.9", false, "")],
             )
         }
     };
@@ -411,13 +382,9 @@ pub(super) fn fits() -> FigureOutput {
     let df: Vec<f64> = f_o.iter().zip(&f_f).map(|(o, f)| (f - o) / o).collect();
     let s_scale = s_o.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let worst = |v: &[f64]| {
-        v.iter().enumerate().fold((0.0f64, 0.0), |(m, at), (i, x)| {
-            if x.abs() > m {
-                (x.abs(), alphas[i])
-            } else {
-                (m, at)
-            }
-        })
+        v.iter()
+            .enumerate()
+            .fold((0.0f64, 0.0), |(m, at), (i, x)| if x.abs() > m { (x.abs(), alphas[i]) } else { (m, at) })
     };
     let (ds_max, ds_at) = worst(&ds);
     // relative difference away from the zero of S (where it is 0/0)
