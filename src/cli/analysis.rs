@@ -428,6 +428,19 @@ pub fn steady_boundaries(shear: f64, precision: f64) -> Result<(), Failure> {
             "invalid --precision = {precision}: allowed 1e-6 <= precision <= 1"
         )));
     }
-    let b = steady::boundaries(&PaperFitV09, shear, precision)?;
-    output::write_json(&serde_json::to_value(b).expect("serialisable"), None)
+    let b = steady::bifurcation_boundaries(&PaperFitV09, shear, precision);
+    let cross = steady::boundaries(&PaperFitV09, shear, precision)?;
+    let range_end = 40.0;
+    let doc = serde_json::json!({
+        "shear": shear,
+        "eta_tt_end": b.eta_tt_end(range_end),
+        "eta_tb_start": b.eta_tb_start(range_end),
+        "precision": precision,
+        "bifurcations": b,
+        "cross_check": cross,
+        "agree": (b.eta_tt_end(range_end) - cross.eta_tt_end).abs() <= 2.0 * precision
+            && (b.eta_tb_start(range_end) - cross.eta_tb_start).abs() <= 2.0 * precision,
+        "convention": "eta_tt_end / eta_tb_start from the bifurcations (TT end: Hopf or saddle-node of the TT fixed point; TB start: saddle-node on the invariant circle, or the homoclinic destruction of the SW cycle); cross_check: bisection on the transient classification",
+    });
+    output::write_json(&doc, None)
 }

@@ -391,14 +391,14 @@ fn dispatch(command: Command) -> Result<(), Failure> {
                 eta_in: eta,
                 eta_mb: 0.0,
             };
-            let state = if v_star == PaperFitV09::REDUCED_VOLUME {
-                steady::classify(&PaperFitV09, v, shear)?
+            let doc = if v_star == PaperFitV09::REDUCED_VOLUME {
+                steady_document(&PaperFitV09, v, shear)?
             } else {
                 let shape = vesicle_ks::model::EllipsoidFamily::cached(v_star)
                     .map_err(|e| Failure::invalid(format!("invalid --v-star = {v_star}: {e}")))?;
-                steady::classify(&shape, v, shear)?
+                steady_document(&shape, v, shear)?
             };
-            output::write_json(&serde_json::to_value(state).expect("serialisable"), None)
+            output::write_json(&doc, None)
         }
         Command::Verify { json, golden } => {
             let dir = golden.unwrap_or_else(vesicle_ks::verify::golden::default_dir);
@@ -477,4 +477,37 @@ fn dispatch(command: Command) -> Result<(), Failure> {
             output::write_json(&doc, None)
         }
     }
+}
+
+/// `vesicle steady`: the phase from the bifurcations of the steady system along eta_in at
+/// this shear rate, with the transient classification as a cross-check (`agree`).
+fn steady_document<S>(shape: &S, v: Viscosities, shear: f64) -> Result<serde_json::Value, Failure>
+where
+    S: vesicle_ks::model::ShapeFunctions + Clone + Sync,
+{
+    let state = steady::classify(shape, v, shear)?;
+    let range_end = 40.0;
+    let b = steady::bifurcation_boundaries(shape, shear, 1e-3);
+    let phase = b.phase(v.eta_in, range_end);
+    let mut doc = serde_json::to_value(&state).expect("serialisable");
+    if let Some(obj) = doc.as_object_mut() {
+        obj.insert(
+            "phase".into(),
+            serde_json::to_value(phase).expect("serialisable"),
+        );
+        obj.insert(
+            "phase_by_transient".into(),
+            serde_json::to_value(state.phase).expect("serialisable"),
+        );
+        obj.insert("agree".into(), (phase == state.phase).into());
+        obj.insert(
+            "bifurcations".into(),
+            serde_json::to_value(b).expect("serialisable"),
+        );
+        obj.insert(
+            "convention".into(),
+            "phase: by the bifurcations of the steady fixed point along eta_in (TT below the TT end, TB from the TB start); phase_by_transient: the transient classification, a cross-check; agree says whether they match".into(),
+        );
+    }
+    Ok(doc)
 }

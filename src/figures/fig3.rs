@@ -20,23 +20,27 @@ pub(super) fn fig3a(tick: &(dyn Fn() + Sync)) -> FigureOutput {
     let gammas: Vec<f64> = (0..=10)
         .map(|k| 10f64.powf(-1.0 + 2.3 * k as f64 / 10.0))
         .collect();
-    let bounds: Vec<Option<steady::Boundaries>> = gammas
+    let range_end = 40.0;
+    let bounds: Vec<steady::SteadyBifurcations> = gammas
         .par_iter()
         .map(|&g| {
-            let b = steady::boundaries(&PaperFitV09, g, 0.01).ok();
+            let b = steady::bifurcation_boundaries(&PaperFitV09, g, 0.01);
             tick();
             b
         })
         .collect();
     let gx: Vec<f64> = gammas.clone();
-    let tt: Vec<f64> = bounds
-        .iter()
-        .map(|b| b.map_or(f64::NAN, |b| b.eta_tt_end))
-        .collect();
-    let tb: Vec<f64> = bounds
-        .iter()
-        .map(|b| b.map_or(f64::NAN, |b| b.eta_tb_start))
-        .collect();
+    let tt: Vec<f64> = bounds.iter().map(|b| b.eta_tt_end(range_end)).collect();
+    let tb: Vec<f64> = bounds.iter().map(|b| b.eta_tb_start(range_end)).collect();
+    let by_kind = |hopf: bool| -> (Vec<f64>, Vec<f64>) {
+        gx.iter()
+            .zip(&bounds)
+            .filter(|(_, b)| matches!(b.tt_end, steady::TtEnd::Hopf { .. }) == hopf)
+            .map(|(g, b)| (*g, b.eta_tt_end(range_end)))
+            .unzip()
+    };
+    let (hx, hy) = by_kind(true);
+    let (sx, sy) = by_kind(false);
     let f = 0.02;
     let mut grid = Vec::new();
     for &g0 in &[0.1, 1.0, 3.0, 10.0] {
@@ -76,7 +80,16 @@ pub(super) fn fig3a(tick: &(dyn Fn() + Sync)) -> FigureOutput {
         "η_in*",
     )
     .with(Series::dashed("steady TT end", gx.clone(), tt.clone()).color(0))
-    .with(Series::line("steady TB start", gx, tb.clone()).color(1))
+    .with(Series::points("TT end: Hopf", hx, hy).color(5))
+    .with(Series::points("TT end = TB start: saddle-node on circle", sx, sy).color(6))
+    .with(
+        Series::line(
+            "steady TB start (homoclinic / SNIC)",
+            gx.clone(),
+            tb.clone(),
+        )
+        .color(1),
+    )
     .y_range(0.0, 11.0);
     panel.log_x = true;
     for (label, class, color) in [
@@ -105,23 +118,69 @@ pub(super) fn fig3a(tick: &(dyn Fn() + Sync)) -> FigureOutput {
         1,
     )
     .with(panel);
-    let low = bounds[0];
-    let claims = vec![Claim::new(
+    let low = &bounds[0];
+    let describe = |b: &steady::SteadyBifurcations| {
+        format!(
+            "TT end {} ({}), TB start {} ({})",
+            fx(b.eta_tt_end(range_end), 3),
+            match b.tt_end {
+                steady::TtEnd::Hopf { criticality, .. } => format!("Hopf, {criticality:?}"),
+                steady::TtEnd::SaddleNode { .. } => "saddle-node".into(),
+                _ => "beyond 40".into(),
+            },
+            fx(b.eta_tb_start(range_end), 3),
+            match b.tb_start {
+                steady::TbStart::Homoclinic { .. } => "homoclinic",
+                steady::TbStart::SaddleNodeOnCircle { .. } => "saddle-node on circle",
+                _ => "beyond 40",
+            }
+        )
+    };
+    let mut claims = vec![Claim::new(
         "Sec. III: at low shear TT-TB at eta_c (no SW window)",
         "5.3",
-        low.map_or("failed".into(), |b| {
-            format!(
-                "eta_TT-end = {}, eta_TB-start = {}",
-                fx(b.eta_tt_end, 3),
-                fx(b.eta_tb_start, 3)
-            )
-        }),
+        describe(low),
         "gamma* = 0.1, steady",
-        low.is_some_and(|b| {
-            (b.eta_tt_end - 5.3).abs() < 0.1 && (b.eta_tb_start - b.eta_tt_end).abs() < 0.1
-        }),
-        "bisection on the steady classification (precision 0.01)",
+        (low.eta_tt_end(range_end) - 5.3).abs() < 0.1
+            && (low.eta_tb_start(range_end) - low.eta_tt_end(range_end)).abs() < 0.1,
+        "TT end = first destabilising event of the TT fixed point continued in eta_in (Hopf: tr J = 0 with det J > 0, first Lyapunov coefficient for the type; saddle-node: det J = 0); TB start = the same saddle-node on the invariant circle, or after a Hopf point the eta where the orbit leaving the unstable focus starts to rotate (the SW cycle meets the saddle); precision 0.01",
     )];
+    // Cross-check: the transient classification at the midpoints of each phase.
+    let g = 3.0;
+    let b3 = steady::bifurcation_boundaries(&PaperFitV09, g, 0.01);
+    let probes = [
+        b3.eta_tt_end(range_end) - 0.05,
+        0.5 * (b3.eta_tt_end(range_end) + b3.eta_tb_start(range_end)),
+        b3.eta_tb_start(range_end) + 0.05,
+    ];
+    let checks: Vec<(f64, steady::Phase, Option<steady::Phase>)> = probes
+        .iter()
+        .map(|&eta| {
+            let v = crate::model::Viscosities {
+                eta_in: eta,
+                eta_mb: 0.0,
+            };
+            let by_transient = steady::classify(&PaperFitV09, v, g).map(|s| s.phase);
+            (eta, b3.phase(eta, range_end), by_transient.ok())
+        })
+        .collect();
+    let listing: Vec<String> = checks
+        .iter()
+        .map(|(e, a, b)| format!("eta {}: {a:?} / {b:?}", fx(*e, 3)))
+        .collect();
+    claims.push(Claim::new(
+        "Sec. III: SW window between TT and TB at gamma = 3",
+        "SW between TT and TB",
+        format!(
+            "{}; probes (bifurcation / transient): {}",
+            describe(&b3),
+            listing.join(", ")
+        ),
+        "gamma* = 3, steady",
+        b3.eta_tb_start(range_end) > b3.eta_tt_end(range_end)
+            && checks.iter().all(|(_, a, b)| Some(*a) == *b),
+        "boundaries from the bifurcations; agree = a window exists and the transient classification agrees with the bifurcation phase 0.05 inside each phase",
+    ));
     (fig, claims)
 }
 
