@@ -140,7 +140,10 @@ fn rigid_rotation_number_is_exact() {
 }
 
 /// Fig. 5a: at (gamma_0, eta) = (1, 1), f = 0.25, two nodes and two saddles; the paper
-/// prints the saddles at theta/pi = -0.18 and 0.38 (two digits: we allow 0.005).
+/// prints the saddles at theta/pi = -0.18 and 0.38 (two digits: we allow 0.005). The search
+/// of the half map Q also finds a third, strongly repelling symmetric saddle off the slow
+/// curve of Fig. 5a (|lambda| = 19.7, alpha = 0.240, theta/pi = -0.187), which the paper
+/// does not draw: the Fig. 5a saddles are the ones with |lambda| < 10.
 #[test]
 fn strobe_fixed_points_match_fig5a_and_attractors() {
     let model = deformable(1.0, 1.0, 0.25);
@@ -149,9 +152,12 @@ fn strobe_fixed_points_match_fig5a_and_attractors() {
     let fps = find_fixed_points(&map, 0.325, alpha_bounds(), &SearchOptions::default());
     let saddles: Vec<f64> = fps
         .iter()
-        .filter(|p| !p.stable)
+        .filter(|p| !p.stable && p.moduli()[0] < 10.0)
         .map(|p| p.theta_over_pi)
         .collect();
+    let repellers: Vec<&FixedPoint> = fps.iter().filter(|p| p.moduli()[0] >= 10.0).collect();
+    assert_eq!(repellers.len(), 1, "{fps:?}");
+    assert_eq!(repellers[0].found_as, MapKind::SymmetricHalf);
     let nodes: Vec<&FixedPoint> = fps.iter().filter(|p| p.stable).collect();
     assert_eq!(saddles.len(), 2, "{fps:?}");
     assert_eq!(nodes.len(), 2);
@@ -309,4 +315,102 @@ fn second_cycle_at_low_amplitude_ends_in_a_pitchfork() {
     assert_eq!(b.kind, BifurcationKind::SymmetryBreakingPitchfork);
     assert!((b.spectrum[0].0 + 1.0).abs() < 1e-6, "{b:?}");
     assert!(b.parameter > 0.0158 && b.parameter < 0.017, "{b:?}");
+}
+
+/// Ground truth by counting (issue 12, part 4): at the first destabilising event the
+/// continuation reports for the second cycle, attractors are counted with many starts (60
+/// angles x 2 shapes, as the issue's independent check: 120 starts) 6 % above and 6 % below it. Both events here take the stable node
+/// away (a fold: it meets a saddle; a symmetry-breaking pitchfork with `stable_after =
+/// false`: two asymmetric saddles meet it), so the count must drop by exactly one and the
+/// attractor lost is the cycle around -pi/2; no new attractor may appear (which a
+/// supercritical pitchfork would give). 6 % is far outside the location precision (1e-7) and
+/// close enough that no other event of the continued branch lies between (the next ones are
+/// > 10 % away). The reverse check is the same pair: counting (issue 12) found the change
+/// between f = 0.017 and 0.0158 at (0.1, 1), and the continuation reports its event there.
+#[test]
+fn attractor_count_changes_as_the_event_type_predicts() {
+    let method = default_method();
+    for (g0, eta, kind) in [
+        (1.0, 1.0, BifurcationKind::Fold),
+        (0.1, 1.0, BifurcationKind::SymmetryBreakingPitchfork),
+    ] {
+        let s = second_cycle_bifurcation(eta, g0, &method, 1e-3, &cycle_options());
+        let Some(Event::Bifurcation(b)) = &s.first else {
+            panic!("{:?}", s.first)
+        };
+        assert_eq!(b.kind, kind);
+        assert!(b.stable_before && !b.stable_after);
+        let count = |f: f64| {
+            let model = deformable(eta, g0, f);
+            let map = StroboscopicMap::new(&model, &method).expect("oscillatory shear");
+            let init: Vec<(f64, [f64; 2])> = initial_angles(60)
+                .into_iter()
+                .flat_map(|x| [(x, [0.325, x * PI]), (x, [0.3, x * PI])])
+                .collect();
+            let mut opts = AttractorOptions::default();
+            opts.convergence.max_periods = 1500;
+            let t = find_attractors(&map, &model.shear, &init, &opts, &|| {});
+            t.attractors.iter().map(|a| a.class).collect::<Vec<_>>()
+        };
+        let above = count(1.06 * b.parameter);
+        let below = count(0.94 * b.parameter);
+        assert_eq!(
+            above.len(),
+            below.len() + 1,
+            "{g0} {eta}: {above:?} -> {below:?}"
+        );
+        assert!(above.contains(&CycleClass::AroundMinusHalfPi), "{above:?}");
+        assert!(!below.contains(&CycleClass::AroundMinusHalfPi), "{below:?}");
+    }
+}
+
+/// Issue 12: the repelling symmetric saddle at (gamma_0, eta, f) = (0.1, 1, 0.005), |lambda|
+/// about 4, is found (as a fixed point of the half map Q, whose multiplier is then about
+/// -2, |mu|^2 = |lambda|), and its P multiplier is the square of its Q multiplier (to 1e-6:
+/// both from one variational integration; the product rounds at 1e-15).
+#[test]
+fn fixed_point_search_finds_repelling_symmetric_saddles() {
+    let method = default_method();
+    let model = deformable(1.0, 0.1, 0.005);
+    let map = StroboscopicMap::new(&model, &method).expect("oscillatory shear");
+    let fps = find_fixed_points(&map, 0.325, alpha_bounds(), &SearchOptions::default());
+    let strong: Vec<&FixedPoint> = fps.iter().filter(|p| p.moduli()[0] > 3.0).collect();
+    assert!(!strong.is_empty(), "{fps:?}");
+    for p in strong {
+        let q = p.half_map_multipliers.as_ref().expect("symmetric");
+        let mu = q[0];
+        assert!(
+            (mu.0 * mu.0 - mu.1 * mu.1 - p.multipliers[0]).abs() < 1e-6 * p.multipliers[0].abs()
+        );
+    }
+}
+
+/// The steady TT end at gamma = 3 is a Hopf point (issue 12: the old transient criterion put
+/// it at eta 5.632, inside the stable-focus region): at eta = 5.65 the TT fixed point is a
+/// stable focus, both the bifurcation answer and the convergence-checking transient
+/// classification say TT, and theta_ss is the Newton angle, negative for eta > eta_c
+/// (|theta_ss| = 0.5 arccos(1/B) to 1e-9, Newton's precision on the RHS). Just above the Hopf
+/// point (0.05) the classification finds SW: the Hopf point is supercritical (l1 < 0).
+#[test]
+fn steady_tt_end_is_the_hopf_point() {
+    let b = steady::bifurcation_boundaries(&PaperFitV09, 3.0, 1e-3);
+    let steady::TtEnd::Hopf {
+        at, criticality, ..
+    } = b.tt_end
+    else {
+        panic!("{b:?}")
+    };
+    assert_eq!(criticality, steady::Criticality::Supercritical);
+    assert!(at > 5.65, "{b:?}");
+    assert_eq!(b.phase(5.65, 40.0), steady::Phase::TT);
+    let v = |eta_in| Viscosities {
+        eta_in,
+        eta_mb: 0.0,
+    };
+    let s = steady::classify(&PaperFitV09, v(5.65), 3.0).unwrap();
+    assert_eq!(s.phase, steady::Phase::TT);
+    let theta = s.theta_ss.unwrap();
+    assert!(theta < 0.0 && (theta.abs() - 0.5 * (1.0 / s.b.unwrap()).acos()).abs() < 1e-9);
+    let above = steady::classify(&PaperFitV09, v(at + 0.05), 3.0).unwrap();
+    assert_eq!(above.phase, steady::Phase::SW);
 }
