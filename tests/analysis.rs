@@ -325,7 +325,7 @@ fn second_cycle_at_low_amplitude_ends_in_a_pitchfork() {
 /// attractor lost is the cycle around -pi/2; no new attractor may appear (which a
 /// supercritical pitchfork would give). 6 % is far outside the location precision (1e-7) and
 /// close enough that no other event of the continued branch lies between (the next ones are
-/// > 10 % away). The reverse check is the same pair: counting (issue 12) found the change
+/// more than 10 % away). The reverse check is the same pair: counting (issue 12) found the change
 /// between f = 0.017 and 0.0158 at (0.1, 1), and the continuation reports its event there.
 #[test]
 fn attractor_count_changes_as_the_event_type_predicts() {

@@ -81,7 +81,7 @@ pub trait Branch: Sync {
         p
     }
     /// `p` of a physical parameter (inverse of [`Branch::physical`]).
-    fn from_physical(&self, x: f64) -> f64 {
+    fn parameter_of(&self, x: f64) -> f64 {
         x
     }
     /// The smallest alpha along the solution at `(y, p)` (the cycle's whole period for a
@@ -144,7 +144,7 @@ where
     fn physical(&self, p: f64) -> f64 {
         p.exp()
     }
-    fn from_physical(&self, x: f64) -> f64 {
+    fn parameter_of(&self, x: f64) -> f64 {
         x.ln()
     }
     /// Sampled at 4000 points per application (the minimum is resolved to the sampling:
@@ -425,8 +425,9 @@ fn solve3(mut a: [[f64; 3]; 3], mut b: X) -> Option<X> {
         b.swap(col, piv);
         for r in col + 1..3 {
             let m = a[r][col] / a[col][col];
-            for c in col..3 {
-                a[r][c] -= m * a[col][c];
+            let pivot_row = a[col];
+            for (c, v) in a[r].iter_mut().enumerate().skip(col) {
+                *v -= m * pivot_row[c];
             }
             b[r] -= m * b[col];
         }

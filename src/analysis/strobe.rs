@@ -149,8 +149,8 @@ impl<'a, const N: usize, M: VectorField<N>, I: Integrator> StroboscopicMap<'a, N
         let (mut y, mut jac) = self.flow_with_jacobian(y0, 0.5 / self.shear.frequency)?;
         let ti = self.theta_idx;
         y[ti] = -y[ti];
-        for c in 0..N {
-            jac[ti][c] = -jac[ti][c];
+        for v in jac[ti].iter_mut() {
+            *v = -*v;
         }
         Ok((y, jac))
     }
