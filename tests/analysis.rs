@@ -402,7 +402,7 @@ fn steady_tt_end_is_the_hopf_point() {
     };
     assert_eq!(criticality, steady::Criticality::Supercritical);
     assert!(at > 5.65, "{b:?}");
-    assert_eq!(b.phase(5.65, 40.0), steady::Phase::TT);
+    assert_eq!(b.phase(5.65, 40.0), Some(steady::Phase::TT));
     let v = |eta_in| Viscosities {
         eta_in,
         eta_mb: 0.0,

@@ -278,6 +278,14 @@ pub enum TtEnd {
     },
     /// TT is stable over the whole range.
     Beyond,
+    /// No destabilising event was found but the branch ended before the end of the range
+    /// (lost, or out of the alpha bounds): the TT end is not resolved.
+    Unresolved {
+        /// Where the continuation stopped.
+        at: f64,
+        /// How it ended.
+        end: super::continuation::BranchEnd,
+    },
 }
 
 /// How tumbling begins.
@@ -322,26 +330,32 @@ impl SteadyBifurcations {
         match self.tt_end {
             TtEnd::Hopf { at, .. } | TtEnd::SaddleNode { at } => at,
             TtEnd::Beyond => range_end,
+            TtEnd::Unresolved { .. } => f64::NAN,
         }
     }
     /// The TB start as a number (the range end when no TB).
     pub fn eta_tb_start(&self, range_end: f64) -> f64 {
         match self.tb_start {
             TbStart::SaddleNodeOnCircle { at } | TbStart::Homoclinic { at, .. } => at,
+            TbStart::Beyond if matches!(self.tt_end, TtEnd::Unresolved { .. }) => f64::NAN,
             TbStart::Beyond => range_end,
         }
     }
     /// The phase at parameter `x` by these boundaries. A subcritical Hopf point leaves a
     /// bistable window below it that is not located here: the phase there is TT by the
-    /// fixed point's stability (the cross-check may find the coexisting cycle).
-    pub fn phase(&self, x: f64, range_end: f64) -> Phase {
-        if x < self.eta_tt_end(range_end) {
+    /// fixed point's stability (the cross-check may find the coexisting cycle). `None` when
+    /// the TT end is unresolved.
+    pub fn phase(&self, x: f64, range_end: f64) -> Option<Phase> {
+        if self.eta_tt_end(range_end).is_nan() {
+            return None;
+        }
+        Some(if x < self.eta_tt_end(range_end) {
             Phase::TT
         } else if x < self.eta_tb_start(range_end) {
             Phase::SW
         } else {
             Phase::TB
-        }
+        })
     }
 }
 
@@ -480,8 +494,8 @@ pub fn bifurcations_along<S: ShapeFunctions + Clone + Sync>(
     ];
     let (a, t) = newton_fixed_point(&m0, y0);
     let opts = ContinuationOptions {
-        initial_step: 0.05,
-        max_step: 0.5,
+        initial_step: 0.01,
+        max_step: 0.05,
         p_bounds: range,
         alpha_bounds: (1e-6, shape.alpha_max() - 1e-6),
         fd_step: 1e-6,
@@ -519,9 +533,15 @@ pub fn bifurcations_along<S: ShapeFunctions + Clone + Sync>(
             }
         }
     }
+    if tt_end == TtEnd::Beyond && branch.end != super::continuation::BranchEnd::ParameterBound {
+        tt_end = TtEnd::Unresolved {
+            at: branch.points.last().map_or(range.0, |q| q.p),
+            end: branch.end,
+        };
+    }
     let tb_start = match tt_end {
         TtEnd::SaddleNode { at } => TbStart::SaddleNodeOnCircle { at },
-        TtEnd::Beyond => TbStart::Beyond,
+        TtEnd::Beyond | TtEnd::Unresolved { .. } => TbStart::Beyond,
         TtEnd::Hopf { at, .. } => {
             // The unstable focus on the branch beyond the Hopf point (before the fold).
             let focus_at = |x: f64| -> Option<[f64; 2]> {

@@ -499,7 +499,7 @@ where
             "phase_by_transient".into(),
             serde_json::to_value(state.phase).expect("serialisable"),
         );
-        obj.insert("agree".into(), (phase == state.phase).into());
+        obj.insert("agree".into(), (phase == Some(state.phase)).into());
         obj.insert(
             "bifurcations".into(),
             serde_json::to_value(b).expect("serialisable"),

@@ -126,6 +126,9 @@ pub(super) fn fig3a(tick: &(dyn Fn() + Sync)) -> FigureOutput {
             match b.tt_end {
                 steady::TtEnd::Hopf { criticality, .. } => format!("Hopf, {criticality:?}"),
                 steady::TtEnd::SaddleNode { .. } => "saddle-node".into(),
+                steady::TtEnd::Unresolved { at, end } => {
+                    format!("unresolved: continuation {end:?} at {}", fx(at, 3))
+                }
                 _ => "beyond 40".into(),
             },
             fx(b.eta_tb_start(range_end), 3),
@@ -153,7 +156,7 @@ pub(super) fn fig3a(tick: &(dyn Fn() + Sync)) -> FigureOutput {
         0.5 * (b3.eta_tt_end(range_end) + b3.eta_tb_start(range_end)),
         b3.eta_tb_start(range_end) + 0.05,
     ];
-    let checks: Vec<(f64, steady::Phase, Option<steady::Phase>)> = probes
+    let checks: Vec<(f64, Option<steady::Phase>, Option<steady::Phase>)> = probes
         .iter()
         .map(|&eta| {
             let v = crate::model::Viscosities {
@@ -178,7 +181,7 @@ pub(super) fn fig3a(tick: &(dyn Fn() + Sync)) -> FigureOutput {
         ),
         "gamma* = 3, steady",
         b3.eta_tb_start(range_end) > b3.eta_tt_end(range_end)
-            && checks.iter().all(|(_, a, b)| Some(*a) == *b),
+            && checks.iter().all(|(_, a, b)| a.is_some() && *a == *b),
         "boundaries from the bifurcations; agree = a window exists and the transient classification agrees with the bifurcation phase 0.05 inside each phase",
     ));
     (fig, claims)
@@ -189,7 +192,11 @@ fn event_label(s: &SecondCycle) -> &'static str {
     match &s.first {
         Some(Event::Bifurcation(b)) => match b.kind {
             BifurcationKind::Fold => "fold",
-            BifurcationKind::SymmetryBreakingPitchfork => "pitchfork",
+            // Followed as a fixed point of P, the symmetry-breaking pitchfork is a multiplier
+            // +1 where the branch does not turn: a branch point of P.
+            BifurcationKind::SymmetryBreakingPitchfork | BifurcationKind::BranchPoint => {
+                "pitchfork"
+            }
             BifurcationKind::NeimarkSacker => "Neimark-Sacker",
             BifurcationKind::PeriodDoubling => "period doubling",
             _ => "other",
