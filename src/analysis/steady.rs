@@ -379,6 +379,9 @@ pub fn first_lyapunov<M: VectorField<2>>(model: &M, y0: [f64; 2]) -> f64 {
     } else {
         [i * omega - a[1][1], C::from(a[1][0])]
     };
+    // Kuznetsov's normalisation <q, q> = 1 (l1 scales with |q|^2).
+    let qn = (q[0].norm_sqr() + q[1].norm_sqr()).sqrt();
+    let q = [q[0] / qn, q[1] / qn];
     // p: (A^T + i omega) p = 0 -> p = (a10, -i omega - a00)... normalised by <p, q> = 1.
     let mut p = if a[1][0].abs() > 1e-300 {
         [C::from(a[1][0]), -i * omega - a[0][0]]
@@ -609,10 +612,11 @@ mod tests {
     use super::*;
     use crate::model::DomainViolation;
 
-    /// `dx = -y + a x r^2`, `dy = x + a y r^2`: a Hopf point at the origin with omega = 1 and,
-    /// in polar form `dr/dt = a r^3`, first Lyapunov coefficient `l1 = a / omega = a`
-    /// exactly. The finite differences (h = 1e-4) of a cubic field are exact up to rounding
-    /// (~1e-8), so 1e-6 is allowed.
+    /// `dx = -y + a x r^2`, `dy = x + a y r^2`: a Hopf point at the origin with omega = 1,
+    /// `dr/dt = a r^3`. In Kuznetsov's coordinate `w = <p, x>` with `<q, q> = 1` the circular
+    /// eigenvector gives `|x|^2 = 2 |w|^2`, so `dw/dt = i w + 2 a w |w|^2`, `c1 = 2a` and
+    /// `l1 = Re c1 / omega = 2a` exactly (same sign as `dr/dt`). The finite differences
+    /// (h = 1e-4) of a cubic field are exact up to rounding (~1e-8), so 1e-6 is allowed.
     struct Cubic(f64);
     impl VectorField<2> for Cubic {
         fn rhs(&self, _: f64, y: &[f64; 2]) -> [f64; 2] {
@@ -641,7 +645,7 @@ mod tests {
     fn first_lyapunov_of_the_normal_form() {
         for a in [-0.7, 0.3] {
             let l1 = first_lyapunov(&Cubic(a), [0.0, 0.0]);
-            assert!((l1 - a).abs() < 1e-6, "a = {a}: l1 = {l1}");
+            assert!((l1 - 2.0 * a).abs() < 1e-6, "a = {a}: l1 = {l1}");
         }
     }
 }
