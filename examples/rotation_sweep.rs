@@ -38,7 +38,7 @@ fn main() {
                     frequency: f,
                 },
             );
-            let map = StroboscopicMap::new(&m, &method, 1.0 / f);
+            let map = StroboscopicMap::new(&m, &method).expect("oscillatory shear");
             (
                 r,
                 rotation_number(&map, [0.3, 0.0], 1000, 2000).unwrap_or(f64::NAN),

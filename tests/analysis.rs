@@ -2,6 +2,8 @@
 
 use std::f64::consts::PI;
 use vesicle_ks::analysis::attractors::*;
+use vesicle_ks::analysis::bifurcation::*;
+use vesicle_ks::analysis::continuation::*;
 use vesicle_ks::analysis::fixed_points::*;
 use vesicle_ks::analysis::fold::*;
 use vesicle_ks::analysis::mean_shear::rotation_number;
@@ -14,7 +16,7 @@ use vesicle_ks::model::*;
 fn table(g0: f64, eta: f64, f: f64, n: usize) -> AttractorTable {
     let model = deformable(eta, g0, f);
     let method = default_method();
-    let map = StroboscopicMap::new(&model, &method, 1.0 / f);
+    let map = StroboscopicMap::new(&model, &method).expect("oscillatory shear");
     let init: Vec<(f64, [f64; 2])> = initial_angles(n)
         .into_iter()
         .map(|x| (x, [0.325, x * PI]))
@@ -79,7 +81,7 @@ fn rigid_model_with_zero_mean_has_no_attractor() {
         ShearProtocol::oscillatory(1.0, 0.1),
     );
     let method = default_method();
-    let map = StroboscopicMap::new(&model, &method, 10.0);
+    let map = StroboscopicMap::new(&model, &method).expect("oscillatory shear");
     let init: Vec<(f64, [f64; 1])> = initial_angles(12)
         .into_iter()
         .map(|x| (x, [x * PI]))
@@ -127,7 +129,7 @@ fn rigid_rotation_number_is_exact() {
         },
     );
     let method = default_method();
-    let map = StroboscopicMap::new(&model, &method, 1.0 / f);
+    let map = StroboscopicMap::new(&model, &method).expect("oscillatory shear");
     let m = 400;
     let rho = rotation_number(&map, [0.1], 10, m).unwrap();
     let exact = -gm * (1.0 - b * b).sqrt() / (2.0 * PI * f);
@@ -138,18 +140,24 @@ fn rigid_rotation_number_is_exact() {
 }
 
 /// Fig. 5a: at (gamma_0, eta) = (1, 1), f = 0.25, two nodes and two saddles; the paper
-/// prints the saddles at theta/pi = -0.18 and 0.38 (two digits: we allow 0.005).
+/// prints the saddles at theta/pi = -0.18 and 0.38 (two digits: we allow 0.005). The search
+/// of the half map Q also finds a third, strongly repelling symmetric saddle off the slow
+/// curve of Fig. 5a (|lambda| = 19.7, alpha = 0.240, theta/pi = -0.187), which the paper
+/// does not draw: the Fig. 5a saddles are the ones with |lambda| < 10.
 #[test]
 fn strobe_fixed_points_match_fig5a_and_attractors() {
     let model = deformable(1.0, 1.0, 0.25);
     let method = default_method();
-    let map = StroboscopicMap::new(&model, &method, 4.0);
+    let map = StroboscopicMap::new(&model, &method).expect("oscillatory shear");
     let fps = find_fixed_points(&map, 0.325, alpha_bounds(), &SearchOptions::default());
     let saddles: Vec<f64> = fps
         .iter()
-        .filter(|p| !p.stable)
+        .filter(|p| !p.stable && p.moduli()[0] < 10.0)
         .map(|p| p.theta_over_pi)
         .collect();
+    let repellers: Vec<&FixedPoint> = fps.iter().filter(|p| p.moduli()[0] >= 10.0).collect();
+    assert_eq!(repellers.len(), 1, "{fps:?}");
+    assert_eq!(repellers[0].found_as, MapKind::SymmetricHalf);
     let nodes: Vec<&FixedPoint> = fps.iter().filter(|p| p.stable).collect();
     assert_eq!(saddles.len(), 2, "{fps:?}");
     assert_eq!(nodes.len(), 2);
@@ -168,20 +176,23 @@ fn strobe_fixed_points_match_fig5a_and_attractors() {
     }
 }
 
-/// The fold of the second cycle: it exists just above the located frequency and not below
-/// (2 % away, far outside the stated precision), and the paper's f = 0.11 (two digits).
+/// The fold of the second cycle at (gamma_0, eta) = (1, 1): the first destabilising event
+/// is a fold (Q multiplier +1), located to 1e-7 in ln f; the cycle exists 2 % above it and
+/// not 2 % below (far outside the precision), and the paper's f = 0.11 (two digits).
 #[test]
 fn fold_of_second_cycle() {
     let method = default_method();
-    let fold = second_cycle_fold(1.0, 1.0, &method, &FoldOptions::default());
-    let fc = fold.frequency.expect("fold found");
-    assert!(fold.precision < 1e-4);
+    let s = second_cycle_bifurcation(1.0, 1.0, &method, 1e-3, &cycle_options());
+    let Some(Event::Bifurcation(b)) = &s.first else {
+        panic!("{:?}", s.first)
+    };
+    assert_eq!(b.kind, BifurcationKind::Fold);
+    let fc = b.parameter;
+    assert!(b.precision < 1e-6, "{b:?}");
+    assert!((b.spectrum[0].0 - 1.0).abs() < 1e-6, "{b:?}");
     assert!((fc - 0.11).abs() < 0.005, "f_c = {fc}");
     assert!(second_cycle_node(1.0, 1.0, fc * 1.02, &method).is_some());
     assert!(second_cycle_node(1.0, 1.0, fc * 0.98, &method).is_none());
-    // The normal-form extrapolation agrees with the bracket.
-    let fe = fold.frequency_extrapolated.unwrap();
-    assert!((fe - fc).abs() < 1e-4, "{fe} vs {fc}");
 }
 
 /// The analyses' DOP853 (rtol 1e-10) against the paper's RK4 at dt = 5e-4 on 10 periods at
@@ -191,10 +202,12 @@ fn default_method_agrees_with_paper_rk4() {
     let model = deformable(1.0, 1.0, 0.1);
     let fast = default_method();
     let rk4 = Method::Rk4(Rk4::new(5e-4));
-    let a = StroboscopicMap::new(&model, &fast, 10.0)
+    let a = StroboscopicMap::new(&model, &fast)
+        .expect("oscillatory shear")
         .iterate([0.325, -0.3], 10)
         .unwrap();
-    let b = StroboscopicMap::new(&model, &rk4, 10.0)
+    let b = StroboscopicMap::new(&model, &rk4)
+        .expect("oscillatory shear")
         .iterate([0.325, -0.3], 10)
         .unwrap();
     for (x, y) in a.iter().zip(&b) {
@@ -208,7 +221,7 @@ fn default_method_agrees_with_paper_rk4() {
 fn through_sphere_start_is_a_status() {
     let model = deformable(6.0, 10.0, 0.02);
     let method = Method::Rk4(Rk4::new(5e-4));
-    let map = StroboscopicMap::new(&model, &method, 50.0);
+    let map = StroboscopicMap::new(&model, &method).expect("oscillatory shear");
     let init = vec![(0.425, [0.325, 0.425 * PI]), (0.0, [0.325, 0.0])];
     let mut opts = AttractorOptions::default();
     opts.convergence.max_periods = 50;
@@ -271,7 +284,7 @@ fn locking_window_edges_bound_the_locked_plateau() {
     );
     let rho = |f: f64| {
         let m = fam(f);
-        let map = StroboscopicMap::new(&m, &method, 1.0 / f);
+        let map = StroboscopicMap::new(&m, &method).expect("oscillatory shear");
         rotation_number(&map, [0.3, 0.0], 1500, 2000).unwrap()
     };
     let width = hi - lo;
@@ -285,28 +298,119 @@ fn locking_window_edges_bound_the_locked_plateau() {
     }
 }
 
-/// A saddle-node of the stable node is reported only where the node is still stable at the
-/// end of its branch: at (gamma_0, eta) = (10, 6) the node followed down in f loses
-/// stability on the way (leading |lambda| ~ 1.48 where the branch ends), so no frequency is
-/// given; at (10, 8) the branch ends at a clean saddle-node, where the normal-form estimate
-/// from the last multipliers agrees with the bracket (|difference| below twice the 1e-6
-/// bracket half-width; measured 9e-7).
+/// The false fold of the old continuation: at (gamma_0, eta) = (0.1, 1) the second cycle
+/// (symmetric: a fixed point of Q) is destabilised by a Q multiplier through -1, a
+/// symmetry-breaking pitchfork of P, near f = 0.016 (attractor counting: two attractors at
+/// f = 0.017, one at 0.0158), not by a fold at f = 0.004. The multiplier at the located point
+/// is -1 to 1e-6 (the secant stops at an arclength bracket of 1e-7, where the test function
+/// 1 + tr + det is below 1e-6).
 #[test]
-fn a_fold_is_reported_only_for_a_stable_node() {
+fn second_cycle_at_low_amplitude_ends_in_a_pitchfork() {
     let method = default_method();
-    let opts = FoldOptions {
-        precision: 1e-6,
-        ..FoldOptions::default()
+    let s = second_cycle_bifurcation(1.0, 0.1, &method, 1e-3, &cycle_options());
+    assert_eq!(s.branch.as_ref().unwrap().map, MapKind::SymmetricHalf);
+    let Some(Event::Bifurcation(b)) = &s.first else {
+        panic!("{:?}", s.first)
     };
-    let lost = second_cycle_fold(6.0, 10.0, &method, &opts);
-    assert!(lost.frequency.is_none(), "{lost:?}");
-    assert!(
-        lost.last_multiplier > 1.0 && lost.status.contains("unstable"),
-        "{lost:?}"
-    );
-    let clean = second_cycle_fold(8.0, 10.0, &method, &opts);
-    let f = clean.frequency.expect("a fold at (10, 8)");
-    assert!(clean.last_multiplier < 1.0, "{clean:?}");
-    let extrapolated = clean.frequency_extrapolated.expect("normal-form estimate");
-    assert!((f - extrapolated).abs() < 2e-6, "{f} vs {extrapolated}");
+    assert_eq!(b.kind, BifurcationKind::SymmetryBreakingPitchfork);
+    assert!((b.spectrum[0].0 + 1.0).abs() < 1e-6, "{b:?}");
+    assert!(b.parameter > 0.0158 && b.parameter < 0.017, "{b:?}");
+}
+
+/// Ground truth by counting (issue 12, part 4): at the first destabilising event the
+/// continuation reports for the second cycle, attractors are counted with many starts (60
+/// angles x 2 shapes, as the issue's independent check: 120 starts) 6 % above and 6 % below it. Both events here take the stable node
+/// away (a fold: it meets a saddle; a symmetry-breaking pitchfork with `stable_after =
+/// false`: two asymmetric saddles meet it), so the count must drop by exactly one and the
+/// attractor lost is the cycle around -pi/2; no new attractor may appear (which a
+/// supercritical pitchfork would give). 6 % is far outside the location precision (1e-7) and
+/// close enough that no other event of the continued branch lies between (the next ones are
+/// more than 10 % away). The reverse check is the same pair: counting (issue 12) found the change
+/// between f = 0.017 and 0.0158 at (0.1, 1), and the continuation reports its event there.
+#[test]
+fn attractor_count_changes_as_the_event_type_predicts() {
+    let method = default_method();
+    for (g0, eta, kind) in [
+        (1.0, 1.0, BifurcationKind::Fold),
+        (0.1, 1.0, BifurcationKind::SymmetryBreakingPitchfork),
+    ] {
+        let s = second_cycle_bifurcation(eta, g0, &method, 1e-3, &cycle_options());
+        let Some(Event::Bifurcation(b)) = &s.first else {
+            panic!("{:?}", s.first)
+        };
+        assert_eq!(b.kind, kind);
+        assert!(b.stable_before && !b.stable_after);
+        let count = |f: f64| {
+            let model = deformable(eta, g0, f);
+            let map = StroboscopicMap::new(&model, &method).expect("oscillatory shear");
+            let init: Vec<(f64, [f64; 2])> = initial_angles(60)
+                .into_iter()
+                .flat_map(|x| [(x, [0.325, x * PI]), (x, [0.3, x * PI])])
+                .collect();
+            let mut opts = AttractorOptions::default();
+            opts.convergence.max_periods = 1500;
+            let t = find_attractors(&map, &model.shear, &init, &opts, &|| {});
+            t.attractors.iter().map(|a| a.class).collect::<Vec<_>>()
+        };
+        let above = count(1.06 * b.parameter);
+        let below = count(0.94 * b.parameter);
+        assert_eq!(
+            above.len(),
+            below.len() + 1,
+            "{g0} {eta}: {above:?} -> {below:?}"
+        );
+        assert!(above.contains(&CycleClass::AroundMinusHalfPi), "{above:?}");
+        assert!(!below.contains(&CycleClass::AroundMinusHalfPi), "{below:?}");
+    }
+}
+
+/// Issue 12: the repelling symmetric saddle at (gamma_0, eta, f) = (0.1, 1, 0.005), |lambda|
+/// about 4, is found (as a fixed point of the half map Q, whose multiplier is then about
+/// -2, |mu|^2 = |lambda|), and its P multiplier is the square of its Q multiplier (to 1e-6:
+/// both from one variational integration; the product rounds at 1e-15).
+#[test]
+fn fixed_point_search_finds_repelling_symmetric_saddles() {
+    let method = default_method();
+    let model = deformable(1.0, 0.1, 0.005);
+    let map = StroboscopicMap::new(&model, &method).expect("oscillatory shear");
+    let fps = find_fixed_points(&map, 0.325, alpha_bounds(), &SearchOptions::default());
+    let strong: Vec<&FixedPoint> = fps.iter().filter(|p| p.moduli()[0] > 3.0).collect();
+    assert!(!strong.is_empty(), "{fps:?}");
+    for p in strong {
+        let q = p.half_map_multipliers.as_ref().expect("symmetric");
+        let mu = q[0];
+        assert!(
+            (mu.0 * mu.0 - mu.1 * mu.1 - p.multipliers[0]).abs() < 1e-6 * p.multipliers[0].abs()
+        );
+    }
+}
+
+/// The steady TT end at gamma = 3 is a Hopf point (issue 12: the old transient criterion put
+/// it at eta 5.632, inside the stable-focus region): at eta = 5.65 the TT fixed point is a
+/// stable focus, both the bifurcation answer and the convergence-checking transient
+/// classification say TT, and theta_ss is the Newton angle, negative for eta > eta_c
+/// (|theta_ss| = 0.5 arccos(1/B) to 1e-9, Newton's precision on the RHS). Just above the Hopf
+/// point (0.05) the classification finds SW: the Hopf point is supercritical (l1 < 0).
+#[test]
+fn steady_tt_end_is_the_hopf_point() {
+    let b = steady::bifurcation_boundaries(&PaperFitV09, 3.0, 1e-3);
+    let steady::TtEnd::Hopf {
+        at, criticality, ..
+    } = b.tt_end
+    else {
+        panic!("{b:?}")
+    };
+    assert_eq!(criticality, steady::Criticality::Supercritical);
+    assert!(at > 5.65, "{b:?}");
+    assert_eq!(b.phase(5.65, 40.0), Some(steady::Phase::TT));
+    let v = |eta_in| Viscosities {
+        eta_in,
+        eta_mb: 0.0,
+    };
+    let s = steady::classify(&PaperFitV09, v(5.65), 3.0).unwrap();
+    assert_eq!(s.phase, steady::Phase::TT);
+    let theta = s.theta_ss.unwrap();
+    assert!(theta < 0.0 && (theta.abs() - 0.5 * (1.0 / s.b.unwrap()).acos()).abs() < 1e-9);
+    let above = steady::classify(&PaperFitV09, v(at + 0.05), 3.0).unwrap();
+    assert_eq!(above.phase, steady::Phase::SW);
 }

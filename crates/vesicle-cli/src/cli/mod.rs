@@ -129,7 +129,7 @@ enum Command {
         #[arg(long, default_value_t = 1000)]
         periods: usize,
     },
-    /// Saddle-node frequency of the second limit cycle (around theta = -pi/2), zero mean shear (JSON).
+    /// Where the second limit cycle (around theta = -pi/2, zero mean shear) stops being an attractor: the first destabilising bifurcation along its branch in decreasing f, with its type (JSON).
     Fold {
         /// Viscosity contrast eta_in*.
         #[arg(long)]
@@ -137,9 +137,27 @@ enum Command {
         /// Shear amplitude gamma_0*.
         #[arg(long)]
         amplitude: f64,
-        /// Bracket half-width on f* at which the continuation stops.
+        /// Arclength bracket (in ln f*) to which each event is located.
         #[arg(long, default_value_t = 1e-5)]
         precision: f64,
+    },
+    /// Every bifurcation along the branches of the stable cycles found at --from, continued to --to (pseudo-arclength in ln f; JSON).
+    Bifurcations {
+        /// Viscosity contrast eta_in*.
+        #[arg(long)]
+        eta: f64,
+        /// Shear amplitude gamma_0*.
+        #[arg(long)]
+        amplitude: f64,
+        /// Mean shear rate gamma_m* (0: the symmetric half-period map is used for symmetric cycles).
+        #[arg(long, default_value_t = 0.0)]
+        mean: f64,
+        /// Starting frequency (default: the first of 0.25, 0.5, 1, 2 with a second limit cycle at zero mean shear, else 0.25).
+        #[arg(long)]
+        from: Option<f64>,
+        /// Final frequency.
+        #[arg(long, default_value_t = 1e-3)]
+        to: f64,
     },
     /// Compute one figure of the paper and write NAME.png, .svg and .json (see `vesicle reproduce`).
     Figure {
@@ -441,14 +459,14 @@ fn dispatch(command: Command) -> Result<(), Failure> {
                 eta_in: eta,
                 eta_mb: 0.0,
             };
-            let state = if v_star == PaperFitV09::REDUCED_VOLUME {
-                steady::classify(&PaperFitV09, v, shear)?
+            let doc = if v_star == PaperFitV09::REDUCED_VOLUME {
+                steady_document(&PaperFitV09, v, shear)?
             } else {
                 let shape = vesicle_ks::model::EllipsoidFamily::cached(v_star)
                     .map_err(|e| Failure::invalid(format!("invalid --v-star = {v_star}: {e}")))?;
-                steady::classify(&shape, v, shear)?
+                steady_document(&shape, v, shear)?
             };
-            output::write_json(&serde_json::to_value(state).expect("serialisable"), None)
+            output::write_json(&doc, None)
         }
         Command::Verify { json, golden } => {
             let dir = golden.unwrap_or_else(vesicle_harness::verify::golden::default_dir);
@@ -513,6 +531,13 @@ fn dispatch(command: Command) -> Result<(), Failure> {
             amplitude,
             precision,
         } => analysis::fold(eta, amplitude, precision),
+        Command::Bifurcations {
+            eta,
+            amplitude,
+            mean,
+            from,
+            to,
+        } => analysis::bifurcations(eta, amplitude, mean, from, to),
         Command::SteadyBoundaries { shear, precision } => {
             analysis::steady_boundaries(shear, precision)
         }
@@ -528,4 +553,37 @@ fn dispatch(command: Command) -> Result<(), Failure> {
             output::write_json(&doc, None)
         }
     }
+}
+
+/// `vesicle steady`: the phase from the bifurcations of the steady system along eta_in at
+/// this shear rate, with the transient classification as a cross-check (`agree`).
+fn steady_document<S>(shape: &S, v: Viscosities, shear: f64) -> Result<serde_json::Value, Failure>
+where
+    S: vesicle_ks::model::ShapeFunctions + Clone + Sync,
+{
+    let state = steady::classify(shape, v, shear)?;
+    let range_end = 40.0;
+    let b = steady::bifurcation_boundaries(shape, shear, 1e-3);
+    let phase = b.phase(v.eta_in, range_end);
+    let mut doc = serde_json::to_value(&state).expect("serialisable");
+    if let Some(obj) = doc.as_object_mut() {
+        obj.insert(
+            "phase".into(),
+            serde_json::to_value(phase).expect("serialisable"),
+        );
+        obj.insert(
+            "phase_by_transient".into(),
+            serde_json::to_value(state.phase).expect("serialisable"),
+        );
+        obj.insert("agree".into(), (phase == Some(state.phase)).into());
+        obj.insert(
+            "bifurcations".into(),
+            serde_json::to_value(b).expect("serialisable"),
+        );
+        obj.insert(
+            "convention".into(),
+            "phase: by the bifurcations of the steady fixed point along eta_in (TT below the TT end, TB from the TB start); phase_by_transient: the transient classification, a cross-check; agree says whether they match".into(),
+        );
+    }
+    Ok(doc)
 }

@@ -57,7 +57,7 @@ pub(super) fn fig10(_tick: &(dyn Fn() + Sync)) -> FigureOutput {
     for (k, &r) in [0.1, 0.15].iter().enumerate() {
         let f = 10.0 * r;
         let m = model(8.0, 10.0, 5.0, f);
-        let map = StroboscopicMap::new(&m, &method, 1.0 / f);
+        let map = StroboscopicMap::new(&m, &method).expect("oscillatory shear");
         if let Ok(pts) = return_map(&map, [0.325, 0.0], 300, 400) {
             // Reduce theta_n to [-1/2, 1/2) and shift theta_{n+1} by the same multiple of pi.
             let (x, y): (Vec<f64>, Vec<f64>) = pts
@@ -124,7 +124,7 @@ pub(super) fn fig10(_tick: &(dyn Fn() + Sync)) -> FigureOutput {
             match (&w, edges) {
                 (_, Some((a, b))) => format!("{} < f/gamma_m < {} (width {:.1e})", fx(a, 5), fx(b, 5), b - a),
                 (Ok(w), None) => format!("locked at the centre; edges not found ({}; {})", w.low.status, w.high.status),
-                (Err(e), _) => e.clone(),
+                (Err(e), _) => e.to_string(),
             },
             "eta = 8, gamma_m = 10, gamma_0 = 5",
             edges.is_some_and(|(a, b)| (a - lo_p).abs() < 2e-4 && (b - hi_p).abs() < 2e-4),
@@ -266,7 +266,7 @@ pub(super) fn fig11(tick: &(dyn Fn() + Sync)) -> FigureOutput {
             .par_iter()
             .map(|&g0| {
                 let m = model(1.0, 2.0, g0, f);
-                let map = StroboscopicMap::new(&m, &method, 1.0 / f);
+                let map = StroboscopicMap::new(&m, &method).expect("oscillatory shear");
                 let r = vesicle_ks::analysis::response::measure(
                     &map,
                     &m.shear,

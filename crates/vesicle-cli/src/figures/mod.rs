@@ -208,7 +208,7 @@ pub(crate) fn trace(
 ) -> Option<CycleTrace> {
     let method = default_method();
     let f = m.shear.frequency;
-    let map = StroboscopicMap::new(m, &method, 1.0 / f);
+    let map = StroboscopicMap::new(m, &method).expect("oscillatory shear");
     let conv = ConvergenceOptions {
         max_periods: 3000,
         ..ConvergenceOptions::default()
