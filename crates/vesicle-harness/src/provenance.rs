@@ -15,3 +15,11 @@ impl SceneHash for SceneFile {
         digest.iter().map(|b| format!("{b:02x}")).collect()
     }
 }
+
+/// Lower-case hex SHA-256 of `text`.
+pub fn sha256_hex(text: &str) -> String {
+    Sha256::digest(text.as_bytes())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}

@@ -472,22 +472,28 @@ fn dispatch(command: Command) -> Result<(), Failure> {
             let dir = golden.unwrap_or_else(vesicle_harness::verify::golden::default_dir);
             let rows =
                 vesicle_harness::verify::verify(&dir, &vesicle_harness::verify::verify_methods())?;
+            let analysis = vesicle_harness::verify::analysis::rows(&dir)?;
             let failed = rows.iter().filter(|r| !r.outcome.ok()).count();
+            let analysis_failed = analysis.iter().filter(|r| !r.outcome.ok()).count();
             if json {
                 output::write_json(
-                    &serde_json::json!({"schema_version": SCHEMA_VERSION, "rows": rows, "failed": failed}),
+                    &serde_json::json!({"schema_version": SCHEMA_VERSION, "rows": rows, "failed": failed,
+                        "analysis_rows": analysis, "analysis_failed": analysis_failed}),
                     None,
                 )?;
             } else {
                 output::write_stdout(&format!(
-                    "{}\n{} rows, {} failed\n",
+                    "{}\n{} rows, {} failed\n\n## Analyses against the independent reference\n\n{}",
                     vesicle_harness::verify::markdown(&rows),
                     rows.len(),
-                    failed
+                    failed,
+                    vesicle_harness::verify::analysis::markdown(&analysis),
                 ))?;
             }
-            if failed > 0 {
-                return Err(Failure::io(format!("{failed} verify rows failed")));
+            if failed + analysis_failed > 0 {
+                return Err(Failure::io(format!(
+                    "{failed} trajectory and {analysis_failed} analysis verify rows failed"
+                )));
             }
             Ok(())
         }

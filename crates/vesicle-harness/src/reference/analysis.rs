@@ -13,8 +13,8 @@
 //! so a failed regeneration leaves the old golden as it was.
 
 use super::{describe, import, to_json, ReferenceError};
+use crate::provenance::sha256_hex;
 use pyo3::prelude::*;
-use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 
 /// Format tag of the analysis golden file.
@@ -25,14 +25,6 @@ pub const SPEC_FILE: &str = "spec.json";
 pub const GOLDEN_FILE: &str = "analysis.json";
 /// The Python entry point.
 pub const SCRIPT: &str = "reference/python/vesicle_ref/analysis (golden)";
-
-/// Lower-case hex SHA-256 of `text`.
-pub fn sha256_hex(text: &str) -> String {
-    Sha256::digest(text.as_bytes())
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
-}
 
 /// Runs the Python reference on `DIR/analysis/spec.json` and writes `DIR/analysis/analysis.json`.
 pub fn regenerate(golden_dir: &Path) -> Result<PathBuf, ReferenceError> {

@@ -18,6 +18,7 @@
 //! clear integrator error (domain exit, step-size underflow, step bound) is an accepted
 //! outcome; on any other scene it is a failure.
 
+pub mod analysis;
 pub mod golden;
 
 use golden::{Golden, GoldenError};
