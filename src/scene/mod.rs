@@ -502,6 +502,17 @@ impl Scene {
         })
     }
 
+    /// `(alpha_max, alpha_rest)` of the scene's own shape functions (the paper's fits or the
+    /// ellipsoid family at its V*), for a deformable vesicle; `None` for rigid and Jeffery
+    /// vesicles, whose state has no alpha.
+    pub fn shape_bounds(&self) -> Option<(f64, f64)> {
+        match &self.model {
+            SceneModel::Deformable(m) => Some((m.alpha_max(), m.shape.alpha_rest())),
+            SceneModel::DeformableEllipsoid(m) => Some((m.alpha_max(), m.shape.alpha_rest())),
+            SceneModel::Fixed(_) => None,
+        }
+    }
+
     /// Model facts for the output document.
     pub fn model_summary(&self) -> serde_json::Value {
         match &self.model {

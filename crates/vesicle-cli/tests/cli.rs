@@ -471,3 +471,47 @@ fn list_prints_the_registry() {
         .collect();
     assert_eq!(models, ["deformable", "rigid", "jeffery"]);
 }
+
+/// Regression (issue 11): `attractors --initial-alpha` is bounded by the scene's own shape
+/// functions. At V* = 0.85 alpha_max is 0.437, so 0.40 (above the paper fit's 0.356) is a
+/// valid start; 0.44 is not; and a Jeffery scene, whose shape is fixed, takes none.
+#[test]
+fn initial_alpha_bounds_come_from_the_scenes_shape_functions() {
+    let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/golden/scenes");
+    let v085 = golden.join("tt-v0.85-f0.1.json");
+    let v085 = v085.to_str().unwrap();
+    let ok = vesicle(&[
+        "attractors",
+        v085,
+        "--initial-alpha",
+        "0.40",
+        "--initial-thetas",
+        "1",
+        "--periods",
+        "3",
+        "--integrator",
+        "dop853",
+        "--rtol",
+        "1e-8",
+        "--atol",
+        "1e-10",
+    ]);
+    assert_ne!(
+        ok.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    let bad = vesicle(&["attractors", v085, "--initial-alpha", "0.44"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("alpha_max = 0.43"));
+    let jeffery = golden.join("jeffery-f0.1.json");
+    let out = vesicle(&[
+        "attractors",
+        jeffery.to_str().unwrap(),
+        "--initial-alpha",
+        "0.3",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--initial-alpha"));
+}

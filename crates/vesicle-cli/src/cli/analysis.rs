@@ -122,18 +122,26 @@ pub fn attractors(
         )));
     }
     let scene = o.scene()?;
-    let alpha = match (initial_alpha, scene.spec.initial.alpha) {
-        (Some(a), _) => {
-            if !(a.is_finite() && a > 0.0 && a < PaperFitV09.alpha_max()) {
+    // Bounds from the scene's own shape functions (a V* = 0.85 scene has alpha_max 0.437,
+    // not the paper fit's 0.356); a rigid or Jeffery scene has no alpha to start from.
+    let alpha = match (scene.shape_bounds(), initial_alpha) {
+        (None, Some(a)) => {
+            return Err(Failure::invalid(format!(
+                "invalid --initial-alpha = {}: allowed only for a deformable vesicle (this scene's shape fixes alpha)",
+                vesicle_ks::error::short(a)
+            )))
+        }
+        (None, None) => f64::NAN, // unused: the state is theta alone
+        (Some((alpha_max, _)), Some(a)) => {
+            if !(a.is_finite() && a > 0.0 && a < alpha_max) {
                 return Err(Failure::invalid(format!(
-                    "invalid --initial-alpha = {a}: allowed 0 < alpha < {}",
-                    PaperFitV09.alpha_max()
+                    "invalid --initial-alpha = {}: allowed 0 < alpha < alpha_max = {alpha_max}",
+                    vesicle_ks::error::short(a)
                 )));
             }
             a
         }
-        (None, Some(a)) => a,
-        (None, None) => PaperFitV09.alpha_rest(),
+        (Some((_, rest)), None) => scene.spec.initial.alpha.unwrap_or(rest),
     };
     let shear = scene.spec.shear();
     let mut opts = AttractorOptions::default();
@@ -215,18 +223,10 @@ pub fn fixed_points(o: &SceneOverrides, seeds: usize) -> Result<(), Failure> {
             _y0: [f64; N],
         ) -> serde_json::Value {
             let map = StroboscopicMap::new(model, &self.scene.method).expect("checked periodic");
-            let alpha0 = self
-                .scene
-                .spec
-                .initial
-                .alpha
-                .unwrap_or(PaperFitV09.alpha_rest());
-            let fps = find_fixed_points(
-                &map,
-                alpha0,
-                (1e-6, PaperFitV09.alpha_max() - 1e-6),
-                &self.opts,
-            );
+            // Seeds and Newton bounds from the scene's own shape functions.
+            let (alpha_max, rest) = self.scene.shape_bounds().unwrap_or((1.0, f64::NAN));
+            let alpha0 = self.scene.spec.initial.alpha.unwrap_or(rest);
+            let fps = find_fixed_points(&map, alpha0, (1e-6, alpha_max - 1e-6), &self.opts);
             serde_json::json!({ "fixed_points": fps })
         }
     }
