@@ -301,6 +301,12 @@ pub struct SearchOptions {
     pub relax_periods: usize,
     /// Two roots closer than this (max norm, theta mod pi) are the same.
     pub dedup_tol: f64,
+    /// Further alpha seeds `alpha_seed (1 - j / (extra_alpha_seeds + 1))`, `j = 1..=extra`,
+    /// from which Newton on `P` starts unrelaxed at every seed angle: relaxing first pulls a
+    /// start away from a repelling fixed point, and one far below the rest shape (e.g. the
+    /// unstable node at `alpha = 0.187` of `(gamma_0, eta, f) = (10, 8, 0.25)`, found by the
+    /// independent analysis reference) is not reached from `alpha_seed`.
+    pub extra_alpha_seeds: usize,
 }
 
 impl Default for SearchOptions {
@@ -310,6 +316,7 @@ impl Default for SearchOptions {
             seeds_theta: 48,
             relax_periods: 1,
             dedup_tol: 1e-6,
+            extra_alpha_seeds: 2,
         }
     }
 }
@@ -317,7 +324,8 @@ impl Default for SearchOptions {
 /// Multi-start Newton: seeds at `theta/pi = -0.5 + (k + 0.5)/seeds` with `alpha = alpha_seed`,
 /// each relaxed for `relax_periods` periods, then Newton with free winding; at zero mean
 /// shear the same seeds, unrelaxed, also start Newton on the half-period map `Q` (module
-/// docs), which finds the repelling symmetric saddles. Distinct roots are returned sorted by
+/// docs), which finds the repelling symmetric saddles; and Newton on `P` starts unrelaxed
+/// from lower alpha seeds ([`SearchOptions::extra_alpha_seeds`]). Distinct roots are returned sorted by
 /// theta (a root found both ways is kept once, with its `Q` multipliers). Seeds that fail
 /// are skipped (a seed is only a guess).
 pub fn find_fixed_points<const N: usize, M: VectorField<N>, I: Integrator>(
@@ -351,8 +359,28 @@ pub fn find_fixed_points<const N: usize, M: VectorField<N>, I: Integrator>(
     } else {
         Vec::new()
     };
+    let extra = opts.extra_alpha_seeds;
+    let unrelaxed: Vec<Option<FixedPoint>> = if N > 1 && extra > 0 {
+        (0..n * extra)
+            .into_par_iter()
+            .map(|idx| {
+                let (k, j) = (idx % n, idx / n + 1);
+                let theta = PI * (-0.5 + (k as f64 + 0.5) / n as f64);
+                let alpha = alpha_seed * (1.0 - j as f64 / (extra + 1) as f64);
+                let y0: [f64; N] = std::array::from_fn(|i| if i == ti { theta } else { alpha });
+                newton(map, y0, None, alpha_bounds, &opts.newton).ok()
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
     let mut out: Vec<FixedPoint> = Vec::new();
-    for r in roots.into_iter().chain(symmetric).flatten() {
+    for r in roots
+        .into_iter()
+        .chain(symmetric)
+        .chain(unrelaxed)
+        .flatten()
+    {
         let y: [f64; N] = std::array::from_fn(|i| r.state[i]);
         let dup = out.iter_mut().find(|q| {
             let z: [f64; N] = std::array::from_fn(|i| q.state[i]);

@@ -16,6 +16,13 @@
 //! * **TB start** in `eta`: our bisection half-width (`SteadyBifurcations::precision`) plus the
 //!   reference's brentq tolerance 1e-6. The mechanism labels are shown, not compared: ours
 //!   calls it homoclinic, the reference finds the SW cycle passing through the sphere.
+//! * **fixed points** (every point the reference found, matched to the nearest of ours, theta
+//!   compared modulo pi): both Newton solves stop at residuals `|P(y) - y| <= 1e-9` (ours) and
+//!   `1e-10` (the reference), so each state is within `residual / min |1 - lambda|` of the true
+//!   fixed point; budget `1.1e-9 / min |1 - lambda| + 1e-9` (the last term the maps' own
+//!   integration error). The multiplier moduli come from variational equations integrated at
+//!   rtol 1e-10 and 1e-11, so relative errors of order 1e-9, amplified by the state error
+//!   through the map's second derivative; budget `1e-6 max(1, |lambda|)`. Stability must agree.
 //! * **rotation number**: the reference's stated bound plus ours, the same deviation bound for
 //!   the same number of periods (twice the reference's), plus the integration error of the
 //!   mean advance per period: our DOP853 at rtol 1e-10 keeps each period's theta error below
@@ -27,10 +34,13 @@ use crate::verify::golden::GoldenError;
 use rayon::prelude::*;
 use serde::Serialize;
 use serde_json::Value;
+use std::f64::consts::PI;
 use std::path::Path;
 use vesicle_ks::analysis::bifurcation::{cycle_options, second_cycle_bifurcation};
 use vesicle_ks::analysis::continuation::{BifurcationKind, Event, LostReason};
 use vesicle_ks::analysis::default_method;
+use vesicle_ks::analysis::fixed_points::{find_fixed_points, SearchOptions};
+use vesicle_ks::analysis::fold::{alpha_bounds, deformable};
 use vesicle_ks::analysis::mean_shear::rotation_number;
 use vesicle_ks::analysis::steady::{bifurcation_boundaries, TtEnd};
 use vesicle_ks::analysis::strobe::StroboscopicMap;
@@ -199,6 +209,88 @@ fn steady_rows(result: &Value) -> Vec<AnalysisRow> {
     per.into_iter().flatten().collect()
 }
 
+fn fixed_point_rows(result: &Value) -> Vec<AnalysisRow> {
+    let points = result["fixed_points"]
+        .as_array()
+        .cloned()
+        .unwrap_or_default();
+    let per: Vec<Vec<AnalysisRow>> = points
+        .par_iter()
+        .map(|p| {
+            let get = |k| num(p, k).unwrap_or(f64::NAN);
+            let (g0, eta, f) = (get("amplitude"), get("eta_in"), get("frequency"));
+            let model = deformable(eta, g0, f);
+            let method = default_method();
+            let ours = StroboscopicMap::new(&model, &method)
+                .map(|map| {
+                    find_fixed_points(&map, PaperFitV09.alpha_rest(), alpha_bounds(), &SearchOptions::default())
+                })
+                .unwrap_or_default();
+            let refs = p["fixed_points"].as_array().cloned().unwrap_or_default();
+            refs.iter()
+                .map(|q| {
+                    let alpha = q["state"][0].as_f64().unwrap_or(f64::NAN);
+                    let theta = q["state"][1].as_f64().unwrap_or(f64::NAN);
+                    let moduli: Vec<f64> = q["moduli"]
+                        .as_array()
+                        .map(|v| v.iter().filter_map(Value::as_f64).collect())
+                        .unwrap_or_default();
+                    let stable = q["stable"].as_bool().unwrap_or(false);
+                    let dist = |fp: &vesicle_ks::analysis::fixed_points::FixedPoint| {
+                        let dt = (fp.theta_over_pi * PI - theta) / PI;
+                        let dt = (dt - dt.round()).abs() * PI;
+                        (fp.alpha - alpha).abs().max(dt)
+                    };
+                    let nearest = ours
+                        .iter()
+                        .min_by(|a, b| dist(a).total_cmp(&dist(b)));
+                    let gap = moduli
+                        .iter()
+                        .map(|m| (1.0 - m).abs())
+                        .fold(f64::INFINITY, f64::min);
+                    let state_budget = 1.1e-9 / gap + 1e-9;
+                    let label = format!(
+                        "fixed point (gamma_0 {g0}, eta {eta}, f {f}) at alpha {alpha:.5}, theta {theta:.5}"
+                    );
+                    let reference = format!(
+                        "|lambda| = {:?}, {}",
+                        moduli.iter().map(|m| format!("{m:.6}")).collect::<Vec<_>>(),
+                        if stable { "stable" } else { "unstable" }
+                    );
+                    match nearest {
+                        None => row(label, reference, "not found".into(), f64::INFINITY, state_budget, false),
+                        Some(fp) => {
+                            let mut ours_mod = fp.moduli();
+                            ours_mod.sort_by(f64::total_cmp);
+                            let mut ref_mod = moduli.clone();
+                            ref_mod.sort_by(f64::total_cmp);
+                            let mult_ok = ours_mod.len() == ref_mod.len()
+                                && ours_mod
+                                    .iter()
+                                    .zip(&ref_mod)
+                                    .all(|(a, b)| (a - b).abs() <= 1e-6 * b.abs().max(1.0));
+                            row(
+                                label,
+                                reference,
+                                format!(
+                                    "state off by {:.1e}, |lambda| = {:?}, {}",
+                                    dist(fp),
+                                    ours_mod.iter().map(|m| format!("{m:.6}")).collect::<Vec<_>>(),
+                                    if fp.stable { "stable" } else { "unstable" }
+                                ),
+                                dist(fp),
+                                state_budget,
+                                mult_ok && fp.stable == stable,
+                            )
+                        }
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    per.into_iter().flatten().collect()
+}
+
 fn rotation_rows(result: &Value) -> Vec<AnalysisRow> {
     let points = result["rotation_numbers"]
         .as_array()
@@ -268,6 +360,7 @@ pub fn rows(golden_dir: &Path) -> Result<Vec<AnalysisRow>, GoldenError> {
     }
     let mut out = bifurcation_rows(result);
     out.extend(steady_rows(result));
+    out.extend(fixed_point_rows(result));
     out.extend(rotation_rows(result));
     Ok(out)
 }
