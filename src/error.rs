@@ -169,6 +169,9 @@ pub enum Error {
     /// A failure of the shape geometry (ellipsoid family) at a reduced volume.
     #[error(transparent)]
     Geometry(#[from] crate::model::geometry::GeometryError),
+    /// An analysis that cannot run on its input (no periodic shear, wrong dimension, ...).
+    #[error(transparent)]
+    Analysis(#[from] crate::analysis::error::AnalysisError),
 }
 
 /// `Result` with the umbrella [`Error`].

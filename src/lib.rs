@@ -77,6 +77,28 @@
 //! assert!((rk4.y[1][0] - dop.y[1][0]).abs() < 1e-8);
 //! # Ok::<(), vesicle_ks::Error>(())
 //! ```
+//!
+//! ## Build a stroboscopic map and find its fixed points
+//!
+//! The stroboscopic map `P` advances a state by one shear period (taken from the model's own
+//! shear protocol); its fixed points are the limit cycles, their Floquet multipliers say
+//! which are stable. At `(gamma_0, eta_in, f) = (1, 1, 0.25)` two stable cycles coexist with a
+//! strongly repelling saddle between them (the paper's Fig. 5a):
+//!
+//! ```
+//! use vesicle_ks::analysis::default_method;
+//! use vesicle_ks::analysis::fixed_points::{find_fixed_points, SearchOptions};
+//! use vesicle_ks::analysis::fold::{alpha_bounds, deformable};
+//! use vesicle_ks::analysis::strobe::StroboscopicMap;
+//!
+//! let model = deformable(1.0, 1.0, 0.25); // eta_in, gamma_0, f
+//! let method = default_method();          // our DOP853 at rtol 1e-10
+//! let map = StroboscopicMap::new(&model, &method)?;
+//! let cycles = find_fixed_points(&map, 0.325, alpha_bounds(), &SearchOptions::default());
+//! assert_eq!(cycles.iter().filter(|c| c.stable).count(), 2);
+//! assert!(cycles.iter().any(|c| !c.stable && c.moduli()[0] > 10.0));
+//! # Ok::<(), vesicle_ks::Error>(())
+//! ```
 #![warn(missing_docs)]
 
 pub mod analysis;
