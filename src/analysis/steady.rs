@@ -607,6 +607,43 @@ pub fn bifurcation_boundaries<S: ShapeFunctions + Clone + Sync>(
     })
 }
 
+/// The document of `vesicle steady` (and of the Python `vesicle_ks.steady`): the transient
+/// classification's fields (`B`, `alpha_ss`, `theta_ss`, `period`), with `phase` from the
+/// bifurcations of the steady system along eta_in at this shear rate
+/// ([`bifurcation_boundaries`], precision 1e-3), `phase_by_transient` and `agree` (the
+/// cross-check), and the bifurcations themselves. One function, so both front ends give the
+/// same JSON.
+pub fn report<S>(shape: &S, v: Viscosities, shear: f64) -> Result<serde_json::Value, IntegrateError>
+where
+    S: ShapeFunctions + Clone + Sync,
+{
+    let state = classify(shape, v, shear)?;
+    let range_end = 40.0;
+    let b = bifurcation_boundaries(shape, shear, 1e-3);
+    let phase = b.phase(v.eta_in, range_end);
+    let mut doc = serde_json::to_value(&state).expect("serialisable");
+    if let Some(obj) = doc.as_object_mut() {
+        obj.insert(
+            "phase".into(),
+            serde_json::to_value(phase).expect("serialisable"),
+        );
+        obj.insert(
+            "phase_by_transient".into(),
+            serde_json::to_value(state.phase).expect("serialisable"),
+        );
+        obj.insert("agree".into(), (phase == Some(state.phase)).into());
+        obj.insert(
+            "bifurcations".into(),
+            serde_json::to_value(b).expect("serialisable"),
+        );
+        obj.insert(
+            "convention".into(),
+            "phase: by the bifurcations of the steady fixed point along eta_in (TT below the TT end, TB from the TB start); phase_by_transient: the transient classification, a cross-check; agree says whether they match".into(),
+        );
+    }
+    Ok(doc)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

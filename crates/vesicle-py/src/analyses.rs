@@ -7,7 +7,7 @@ use crate::convert::to_py;
 use crate::errors::{geometry_error, guard, integrate_error, Panic};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use vesicle_ks::analysis::steady::{classify, SteadyState};
+use vesicle_ks::analysis::steady::report;
 use vesicle_ks::error::IntegrateError;
 use vesicle_ks::model::geometry::{geometry_report, GeometryError, GeometryReport};
 use vesicle_ks::model::{EllipsoidFamily, PaperFitV09, Viscosities};
@@ -21,7 +21,9 @@ enum SteadyFailure {
 
 /// The phase of a deformable vesicle in steady shear (TT, TB or SW) and, in TT, its fixed
 /// point: the document of `vesicle steady --eta ETA --shear SHEAR --v-star V`, e.g.
-/// {'phase': 'TT', 'B': ..., 'alpha_ss': ..., 'theta_ss': ..., 'period': None}.
+/// {'phase': 'TT', 'B': ..., 'alpha_ss': ..., 'theta_ss': ..., 'period': None,
+/// 'phase_by_transient': 'TT', 'agree': True, 'bifurcations': {...}} (the phase from the
+/// bifurcations of the steady system, the transient classification as a cross-check).
 ///
 /// eta is the viscosity contrast eta_in* (0 < eta <= 1e6), shear the reduced shear rate
 /// (0 < shear <= 1e4), v_star the reduced volume (0.9: the paper's fits; else the ellipsoid
@@ -51,13 +53,13 @@ pub fn steady<'py>(
         eta_in: eta,
         eta_mb: 0.0,
     };
-    let outcome: Result<Result<SteadyState, SteadyFailure>, Panic> = py.detach(|| {
+    let outcome: Result<Result<serde_json::Value, SteadyFailure>, Panic> = py.detach(|| {
         guard(|| {
             if v_star == PaperFitV09::REDUCED_VOLUME {
-                classify(&PaperFitV09, v, shear).map_err(SteadyFailure::Integrate)
+                report(&PaperFitV09, v, shear).map_err(SteadyFailure::Integrate)
             } else {
                 let shape = EllipsoidFamily::cached(v_star).map_err(SteadyFailure::VStar)?;
-                classify(&shape, v, shear).map_err(SteadyFailure::Integrate)
+                report(&shape, v, shear).map_err(SteadyFailure::Integrate)
             }
         })
     });

@@ -9,6 +9,7 @@ mod output;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::path::PathBuf;
+
 use vesicle_ks::analysis::steady;
 use vesicle_ks::error::{IntegrateError, SceneError};
 use vesicle_ks::integrate::METHODS;
@@ -460,11 +461,11 @@ fn dispatch(command: Command) -> Result<(), Failure> {
                 eta_mb: 0.0,
             };
             let doc = if v_star == PaperFitV09::REDUCED_VOLUME {
-                steady_document(&PaperFitV09, v, shear)?
+                steady::report(&PaperFitV09, v, shear)?
             } else {
                 let shape = vesicle_ks::model::EllipsoidFamily::cached(v_star)
                     .map_err(|e| Failure::invalid(format!("invalid --v-star = {v_star}: {e}")))?;
-                steady_document(&shape, v, shear)?
+                steady::report(&shape, v, shear)?
             };
             output::write_json(&doc, None)
         }
@@ -559,37 +560,4 @@ fn dispatch(command: Command) -> Result<(), Failure> {
             output::write_json(&doc, None)
         }
     }
-}
-
-/// `vesicle steady`: the phase from the bifurcations of the steady system along eta_in at
-/// this shear rate, with the transient classification as a cross-check (`agree`).
-fn steady_document<S>(shape: &S, v: Viscosities, shear: f64) -> Result<serde_json::Value, Failure>
-where
-    S: vesicle_ks::model::ShapeFunctions + Clone + Sync,
-{
-    let state = steady::classify(shape, v, shear)?;
-    let range_end = 40.0;
-    let b = steady::bifurcation_boundaries(shape, shear, 1e-3);
-    let phase = b.phase(v.eta_in, range_end);
-    let mut doc = serde_json::to_value(&state).expect("serialisable");
-    if let Some(obj) = doc.as_object_mut() {
-        obj.insert(
-            "phase".into(),
-            serde_json::to_value(phase).expect("serialisable"),
-        );
-        obj.insert(
-            "phase_by_transient".into(),
-            serde_json::to_value(state.phase).expect("serialisable"),
-        );
-        obj.insert("agree".into(), (phase == Some(state.phase)).into());
-        obj.insert(
-            "bifurcations".into(),
-            serde_json::to_value(b).expect("serialisable"),
-        );
-        obj.insert(
-            "convention".into(),
-            "phase: by the bifurcations of the steady fixed point along eta_in (TT below the TT end, TB from the TB start); phase_by_transient: the transient classification, a cross-check; agree says whether they match".into(),
-        );
-    }
-    Ok(doc)
 }
