@@ -90,7 +90,9 @@ pub(super) fn fig3a(tick: &(dyn Fn() + Sync)) -> FigureOutput {
         )
         .color(1),
     )
-    .y_range(0.0, 11.0);
+    // Grid points reach eta = 10; the range above is left empty for the legend (upper
+    // right), so it never covers the gamma_0 = 10 column.
+    .y_range(0.0, 21.0);
     panel.log_x = true;
     for (label, class, color) in [
         ("TT-based", CycleClass::TtBased, 2),
@@ -221,7 +223,10 @@ pub(super) fn fig3b(tick: &(dyn Fn() + Sync)) -> FigureOutput {
         "(b) second limit cycle: first destabilising bifurcation",
         "η_in*",
         "f_γ*",
-    );
+    )
+    // The data span 0.01..1.6; the decades above are left empty for the legend (upper
+    // right), so it never covers the gamma_0 = 10 line.
+    .y_range(5e-3, 100.0);
     panel.log_y = true;
     let mut claims = Vec::new();
     let mut marks: Vec<(&'static str, f64, f64)> = Vec::new();
