@@ -86,6 +86,11 @@ fn row(
     }
 }
 
+/// The reference's list `result[key]` (empty when absent).
+fn points(result: &Value, key: &str) -> Vec<Value> {
+    result[key].as_array().cloned().unwrap_or_default()
+}
+
 fn num(v: &Value, key: &str) -> Option<f64> {
     v.get(key).and_then(Value::as_f64)
 }
@@ -116,10 +121,7 @@ fn event_label(first: &Option<Event>) -> (&'static str, Option<f64>) {
 }
 
 fn bifurcation_rows(result: &Value) -> Vec<AnalysisRow> {
-    let points = result["bifurcations"]
-        .as_array()
-        .cloned()
-        .unwrap_or_default();
+    let points = points(result, "bifurcations");
     points
         .par_iter()
         .map(|p| {
@@ -162,7 +164,7 @@ fn bifurcation_rows(result: &Value) -> Vec<AnalysisRow> {
 }
 
 fn steady_rows(result: &Value) -> Vec<AnalysisRow> {
-    let points = result["steady"].as_array().cloned().unwrap_or_default();
+    let points = points(result, "steady");
     let per: Vec<Vec<AnalysisRow>> = points
         .par_iter()
         .map(|p| {
@@ -210,10 +212,7 @@ fn steady_rows(result: &Value) -> Vec<AnalysisRow> {
 }
 
 fn fixed_point_rows(result: &Value) -> Vec<AnalysisRow> {
-    let points = result["fixed_points"]
-        .as_array()
-        .cloned()
-        .unwrap_or_default();
+    let points = points(result, "fixed_points");
     let per: Vec<Vec<AnalysisRow>> = points
         .par_iter()
         .map(|p| {
@@ -292,10 +291,7 @@ fn fixed_point_rows(result: &Value) -> Vec<AnalysisRow> {
 }
 
 fn rotation_rows(result: &Value) -> Vec<AnalysisRow> {
-    let points = result["rotation_numbers"]
-        .as_array()
-        .cloned()
-        .unwrap_or_default();
+    let points = points(result, "rotation_numbers");
     points
         .par_iter()
         .map(|p| {
