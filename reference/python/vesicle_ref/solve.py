@@ -17,7 +17,7 @@ import platform
 
 import numpy as np
 
-from . import models
+from . import SIMD_LEVEL, models
 from .models import Model, NumpyRhs, Shear, Vesicle
 
 #: Solvers of each library, by the name `solve` takes.
@@ -40,6 +40,8 @@ def versions() -> dict:
     result = {"python": platform.python_version()}
     for name in ("numpy", "scipy", "jax", "jaxlib", "diffrax", "equinox"):
         result[name] = importlib.metadata.version(name)
+    # the instruction set the elementary functions ran on (see the package docs)
+    result["simd"] = SIMD_LEVEL
     return result
 
 
