@@ -120,6 +120,16 @@ fn describe(method: &Method, rtol: f64, atol: f64, upper: bool) -> String {
     }
 }
 
+/// Estimated steps of `scene.run()` followed by [`estimate`] (its check run, at `dt/2` or
+/// `rtol/10`, on the same stops), the figure a caller compares with its work bound
+/// ([`super::work::check`]) before running.
+pub fn work(scene: &Scene) -> f64 {
+    let (check, ..) = check_method(scene.method());
+    let spec = scene.spec();
+    super::work::scene_run(scene)
+        + super::work::integration(&check, super::work::scene_rate(scene), spec.time.end, 0.0)
+}
+
 /// Runs the check of `scene` (whose run gave `traj`) and compares.
 pub fn estimate(scene: &Scene, traj: &Trajectory) -> Accuracy {
     let (method, check, factor, upper_bound) = check_method(scene.method());

@@ -5,7 +5,9 @@
 //! the GIL released.
 
 use crate::convert::{json_to_py, to_py};
-use crate::errors::{geometry_error, guard, integrate_error, scene_error, Panic};
+use crate::errors::{
+    geometry_error, guard, integrate_error, scene_error, work_error, work_limit, Panic,
+};
 use crate::scene::PyScene;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -23,14 +25,16 @@ use vesicle_sweep::documents::{self, DocError};
 /// family, 0.6 to 0.99). Raises ValueError for a value out of range, IntegrationError if the
 /// classifying integration fails.
 #[pyfunction]
-#[pyo3(signature = (eta, shear, v_star = 0.9))]
+#[pyo3(signature = (eta, shear, v_star = 0.9, max_work = None))]
 pub fn steady<'py>(
     py: Python<'py>,
     eta: f64,
     shear: f64,
     v_star: f64,
+    max_work: Option<f64>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    document(py, || documents::steady(eta, shear, v_star))
+    let limit = work_limit(max_work)?;
+    document(py, || documents::steady(eta, shear, v_star, limit))
 }
 
 /// The ellipsoid geometry of the shape family at reduced volume v_star (0.6 to 0.99): the
@@ -49,7 +53,8 @@ pub fn geometry(py: Python<'_>, v_star: f64, alpha: Option<f64>) -> PyResult<Bou
 }
 
 /// Runs a document of `vesicle_sweep::documents` with the GIL released and returns it as
-/// Python objects; an invalid argument is `ValueError`, a numerical failure `IntegrationError`.
+/// Python objects; an invalid argument is `ValueError`, more estimated work than the bound
+/// `WorkLimitError` (a `ValueError`), a numerical failure `IntegrationError`.
 fn document<'py>(
     py: Python<'py>,
     make: impl FnOnce() -> Result<serde_json::Value, DocError> + Send,
@@ -59,7 +64,8 @@ fn document<'py>(
         Ok(doc) => json_to_py(py, &doc),
         Err(DocError::Invalid(m)) => Err(PyValueError::new_err(m)),
         Err(DocError::Scene(e)) => Err(scene_error(&e)),
-        Err(DocError::Integrate(e)) => Err(integrate_error(py, &e)),
+        Err(DocError::Integrate(e)) => Err(integrate_error(py, &e, None)),
+        Err(DocError::Work(e)) => Err(work_error(py, &e)),
     }
 }
 
@@ -74,17 +80,19 @@ fn document<'py>(
 /// released; the result does not depend on the thread count. Raises ValueError for an
 /// argument out of range (the CLI's message), IntegrationError for a numerical failure.
 #[pyfunction]
-#[pyo3(signature = (scene, initial_thetas = 64, initial_alpha = None, periods = 4000))]
+#[pyo3(signature = (scene, initial_thetas = 64, initial_alpha = None, periods = 4000, max_work = None))]
 pub fn attractors<'py>(
     scene: &Bound<'py, PyAny>,
     initial_thetas: usize,
     initial_alpha: Option<f64>,
     periods: usize,
+    max_work: Option<f64>,
 ) -> PyResult<Bound<'py, PyAny>> {
+    let limit = work_limit(max_work)?;
     let scene = PyScene::coerce(scene)?;
     let inner = &scene.get().inner;
     document(scene.py(), || {
-        documents::attractors(inner, initial_thetas, initial_alpha, periods)
+        documents::attractors(inner, initial_thetas, initial_alpha, periods, limit)
     })
 }
 
@@ -93,14 +101,18 @@ pub fn attractors<'py>(
 /// `vesicle strobe-fixed-points SCENE --seeds N` ({'fixed_points': [...], 'newton': {...},
 /// 'scene_hash': ..., 'integrator': {...}}). GIL released.
 #[pyfunction]
-#[pyo3(signature = (scene, seeds = 48))]
+#[pyo3(signature = (scene, seeds = 48, max_work = None))]
 pub fn strobe_fixed_points<'py>(
     scene: &Bound<'py, PyAny>,
     seeds: usize,
+    max_work: Option<f64>,
 ) -> PyResult<Bound<'py, PyAny>> {
+    let limit = work_limit(max_work)?;
     let scene = PyScene::coerce(scene)?;
     let inner = &scene.get().inner;
-    document(scene.py(), || documents::strobe_fixed_points(inner, seeds))
+    document(scene.py(), || {
+        documents::strobe_fixed_points(inner, seeds, limit)
+    })
 }
 
 /// The rotation number (pi-rotations of theta per shear period, negative = clockwise) from
@@ -108,16 +120,18 @@ pub fn strobe_fixed_points<'py>(
 /// the document of `vesicle rotation-number SCENE --transient-periods T --periods P`
 /// ({'rotation_number': ..., 'error_bound': 1/P, ...}). GIL released.
 #[pyfunction]
-#[pyo3(signature = (scene, transient_periods = 200, periods = 1000))]
+#[pyo3(signature = (scene, transient_periods = 200, periods = 1000, max_work = None))]
 pub fn rotation_number<'py>(
     scene: &Bound<'py, PyAny>,
     transient_periods: usize,
     periods: usize,
+    max_work: Option<f64>,
 ) -> PyResult<Bound<'py, PyAny>> {
+    let limit = work_limit(max_work)?;
     let scene = PyScene::coerce(scene)?;
     let inner = &scene.get().inner;
     document(scene.py(), || {
-        documents::rotation_number(inner, transient_periods, periods)
+        documents::rotation_number(inner, transient_periods, periods, limit)
     })
 }
 
@@ -127,14 +141,16 @@ pub fn rotation_number<'py>(
 /// `vesicle fold --eta ETA --amplitude G0 --precision P` ({'frequency': ... or None,
 /// 'first_destabilising_event': {...}, 'events': [...], ...}). GIL released.
 #[pyfunction]
-#[pyo3(signature = (eta, amplitude, precision = 1e-5))]
+#[pyo3(signature = (eta, amplitude, precision = 1e-5, max_work = None))]
 pub fn fold(
     py: Python<'_>,
     eta: f64,
     amplitude: f64,
     precision: f64,
+    max_work: Option<f64>,
 ) -> PyResult<Bound<'_, PyAny>> {
-    document(py, || documents::fold(eta, amplitude, precision))
+    let limit = work_limit(max_work)?;
+    document(py, || documents::fold(eta, amplitude, precision, limit))
 }
 
 /// The angular distribution of a noisy fixed-shape scene (a `noise` block, shape rigid or
@@ -144,14 +160,16 @@ pub fn fold(
 /// 'details': {...}}). method is "fokker-planck" (default, no sampling noise) or "ensemble"
 /// (the scene's SDE ensemble; its seed makes it reproducible). GIL released.
 #[pyfunction]
-#[pyo3(signature = (scene, method = "fokker-planck", periods = 10, phase = 0.0, bins = 100))]
+#[pyo3(signature = (scene, method = "fokker-planck", periods = 10, phase = 0.0, bins = 100, max_work = None))]
 pub fn distribution<'py>(
     scene: &Bound<'py, PyAny>,
     method: &str,
     periods: u64,
     phase: f64,
     bins: usize,
+    max_work: Option<f64>,
 ) -> PyResult<Bound<'py, PyAny>> {
+    let limit = work_limit(max_work)?;
     let method = match method {
         "fokker-planck" => documents::DistMethod::FokkerPlanck,
         "ensemble" => documents::DistMethod::Ensemble,
@@ -164,6 +182,6 @@ pub fn distribution<'py>(
     let scene = PyScene::coerce(scene)?;
     let inner = &scene.get().inner;
     document(scene.py(), || {
-        documents::distribution(inner, method, periods, phase, bins)
+        documents::distribution(inner, method, periods, phase, bins, limit)
     })
 }

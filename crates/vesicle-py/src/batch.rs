@@ -2,7 +2,9 @@
 //! pool; each scene is integrated independently, so the results (in input order) are the same
 //! bits for any number of threads.
 
-use crate::errors::{guard, integrate_error, Panic};
+use crate::errors::{
+    guard, integrate_error, work_error, work_limit, AccuracyWarning, Panic, WorkLimitError,
+};
 use crate::scene::PyScene;
 use crate::trajectory::PyTrajectory;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -10,34 +12,111 @@ use pyo3::prelude::*;
 use pyo3::types::PyList;
 use rayon::prelude::*;
 use vesicle_ks::error::IntegrateError;
-use vesicle_ks::scene::Trajectory;
+use vesicle_ks::scene::accuracy::{self, Accuracy};
+use vesicle_ks::scene::{work, Scene, Trajectory};
 
-type Outcome = Result<Result<Trajectory, IntegrateError>, Panic>;
+/// A run and its error estimate, or its failure with the advice of
+/// [`accuracy::instability_hint`].
+type Outcome =
+    Result<Result<(Trajectory, Option<Accuracy>), (IntegrateError, Option<String>)>, Panic>;
 
-/// Runs one `Scene` object with the GIL released.
-pub fn run_scene(scene: &Bound<'_, PyScene>) -> PyResult<PyTrajectory> {
-    let py = scene.py();
-    let inner = &scene.get().inner;
-    let outcome: Outcome = py.detach(|| guard(|| inner.run()));
+/// The work bound of a run (with its accuracy check when asked for): `Err` with the
+/// `WorkLimitError` when the estimate exceeds `limit`.
+fn check_work(py: Python<'_>, scene: &Scene, limit: f64, check: bool) -> PyResult<()> {
+    let (estimate, what) = if check {
+        (accuracy::work(scene), "and its accuracy check")
+    } else {
+        (work::scene_run(scene), "(accuracy=False)")
+    };
+    work::check(
+        estimate,
+        limit,
+        format!(
+            "`run` to t = {} with {} {what}",
+            vesicle_ks::error::short(scene.spec().time.end),
+            scene.method().name()
+        ),
+    )
+    .map_err(|e| work_error(py, &e))
+}
+
+/// Runs `scene` and, when `check`, its accuracy check ([`accuracy::estimate`]), exactly as
+/// `vesicle run` does; a failure carries the instability advice the CLI appends.
+fn run_checked(scene: &Scene, check: bool) -> Outcome {
+    guard(|| match scene.run() {
+        Ok(traj) => {
+            let acc = check.then(|| accuracy::estimate(scene, &traj));
+            Ok((traj, acc))
+        }
+        Err(e) => {
+            let hint = accuracy::instability_hint(scene, &e);
+            Err((e, hint))
+        }
+    })
+}
+
+/// The Python result of an [`Outcome`]: the trajectory (its accuracy warnings issued as
+/// `AccuracyWarning`), or the exception.
+fn to_python(
+    py: Python<'_>,
+    outcome: Outcome,
+    scene: &Bound<'_, PyScene>,
+) -> PyResult<PyTrajectory> {
     match outcome? {
-        Ok(traj) => PyTrajectory::from_kernel(py, traj, scene.clone().unbind()),
-        Err(e) => Err(integrate_error(py, &e)),
+        Ok((traj, acc)) => {
+            if let Some(acc) = &acc {
+                for w in &acc.warnings {
+                    PyErr::warn(
+                        py,
+                        &py.get_type::<AccuracyWarning>(),
+                        &std::ffi::CString::new(w.as_str()).unwrap_or_default(),
+                        1,
+                    )?;
+                }
+            }
+            PyTrajectory::from_kernel(py, traj, acc, scene.clone().unbind())
+        }
+        Err((e, hint)) => Err(integrate_error(py, &e, hint.as_deref())),
     }
 }
 
-/// Integrate one scene, exactly as `vesicle run SCENE` does (same numbers to the last bit).
+/// Runs one `Scene` object with the GIL released.
+pub fn run_scene(
+    scene: &Bound<'_, PyScene>,
+    max_work: Option<f64>,
+    accuracy: bool,
+) -> PyResult<PyTrajectory> {
+    let py = scene.py();
+    let inner = &scene.get().inner;
+    check_work(py, inner, work_limit(max_work)?, accuracy)?;
+    let outcome = py.detach(|| run_checked(inner, accuracy));
+    to_python(py, outcome, scene)
+}
+
+/// Integrate one scene, exactly as `vesicle run SCENE` does (same numbers to the last bit),
+/// and, with accuracy=True (the default), estimate its global error as the CLI does: the
+/// same scene again at dt/2 (rk4, Richardson) or rtol/10 (adaptive) on the same stops. The
+/// estimate is Trajectory.accuracy and its warnings Trajectory.warnings, each also issued as
+/// vesicle_ks.AccuracyWarning. accuracy=False skips the check (half to a third of the
+/// work) and leaves accuracy None.
 ///
 /// `scene` is a dict in the README's JSON schema, a JSON string, a path to a scene file
 /// (os.PathLike) or a vesicle_ks.Scene. The GIL is released while the kernel integrates, so
 /// Python threads calling run() proceed in parallel.
 ///
 /// Raises ValueError for an invalid scene (the CLI's message, naming the field and its
-/// allowed range), TypeError for something that is not a scene, and
-/// vesicle_ks.IntegrationError (a RuntimeError with attributes t, state, kind, reason) when
-/// the integration fails numerically.
+/// allowed range), vesicle_ks.WorkLimitError (a ValueError) when the estimated work exceeds
+/// max_work integrator steps (default 1e9, a few minutes), TypeError for something that is
+/// not a scene, and vesicle_ks.IntegrationError (a RuntimeError with attributes t, state,
+/// kind, reason) when the integration fails numerically.
 #[pyfunction]
-pub fn run(scene: &Bound<'_, PyAny>) -> PyResult<PyTrajectory> {
-    run_scene(&PyScene::coerce(scene)?)
+#[pyo3(signature = (scene, max_work = None, accuracy = true))]
+pub fn run(
+    scene: &Bound<'_, PyAny>,
+    max_work: Option<f64>,
+    accuracy: bool,
+) -> PyResult<PyTrajectory> {
+    run_scene(&PyScene::coerce(scene)?, max_work, accuracy)
 }
 
 /// Integrate many scenes in parallel on a local pool of `threads` worker threads (None: one
@@ -45,19 +124,23 @@ pub fn run(scene: &Bound<'_, PyAny>) -> PyResult<PyTrajectory> {
 /// for any thread count (each scene is integrated on its own; only stats['wall_seconds']
 /// varies).
 ///
-/// Every scene is validated before anything runs: an invalid one raises ValueError naming its
-/// index (`scenes[3]: invalid scene field ...`). A numerical failure raises the
+/// Every scene is validated, and its work bounded by max_work (as for run()), before anything
+/// runs: an invalid one raises ValueError naming its index (`scenes[3]: invalid scene field
+/// ...`), one over the bound WorkLimitError naming it too. accuracy as for run(). A numerical failure raises the
 /// IntegrationError of the first failed scene in input order (its `index` attribute says
 /// which) with errors="raise", or with errors="return" takes that scene's place in the list
 /// as the exception object, so one bad point does not lose the batch.
 #[pyfunction]
-#[pyo3(signature = (scenes, threads = None, errors = "raise"))]
+#[pyo3(signature = (scenes, threads = None, errors = "raise", max_work = None, accuracy = true))]
 pub fn run_many<'py>(
     py: Python<'py>,
     scenes: &Bound<'py, PyAny>,
     threads: Option<usize>,
     errors: &str,
+    max_work: Option<f64>,
+    accuracy: bool,
 ) -> PyResult<Bound<'py, PyList>> {
+    let limit = work_limit(max_work)?;
     let raise = match errors {
         "raise" => true,
         "return" => false,
@@ -88,6 +171,16 @@ pub fn run_many<'py>(
                 e
             }
         })?;
+        check_work(py, &scene.get().inner, limit, accuracy).map_err(|e| {
+            let message = format!("scenes[{i}]: {}", e.value(py));
+            let err = WorkLimitError::new_err(message);
+            for key in ["estimate", "limit"] {
+                if let Ok(v) = e.value(py).getattr(key) {
+                    let _ = err.value(py).setattr(key, v);
+                }
+            }
+            err
+        })?;
         objects.push(scene);
     }
     let kernel: Vec<&vesicle_ks::scene::Scene> = objects.iter().map(|s| &s.get().inner).collect();
@@ -99,18 +192,18 @@ pub fn run_many<'py>(
         pool.install(|| {
             kernel
                 .par_iter()
-                .map(|scene| guard(|| scene.run()))
+                .map(|scene| run_checked(scene, accuracy))
                 .collect()
         })
     });
     let out = PyList::empty(py);
     for (i, (outcome, scene)) in outcomes.into_iter().zip(&objects).enumerate() {
-        match outcome? {
-            Ok(traj) => {
-                out.append(PyTrajectory::from_kernel(py, traj, scene.clone().unbind())?)?;
-            }
-            Err(e) => {
-                let err = integrate_error(py, &e);
+        let outcome = Ok(outcome?); // a panic in the kernel (a bug) raises at once
+        match to_python(py, outcome, scene) {
+            Ok(traj) => out.append(traj)?,
+            // an AccuracyWarning turned into an error by the warnings filter
+            Err(err) if err.is_instance_of::<AccuracyWarning>(py) => return Err(err),
+            Err(err) => {
                 if err
                     .get_type(py)
                     .is(py.get_type::<crate::errors::IntegrationError>())

@@ -7,12 +7,14 @@
 //! | [`IntegrateError::InvalidSetting`] (the CLI's exit code 2) | `ValueError` |
 //! | any other [`IntegrateError`] (the CLI's exit code 1) | `vesicle_ks.IntegrationError` with `t`, `state`, `kind`, `reason` |
 //! | [`GeometryError`] | `ValueError` |
+//! | [`WorkExceeded`] (estimated work over `max_work`; the CLI's exit code 2) | `vesicle_ks.WorkLimitError` (a `ValueError`) with `estimate`, `limit` |
 //! | a panic inside the kernel (a bug) | `RuntimeError` naming it as such |
 
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use vesicle_ks::error::{IntegrateError, SceneError};
 use vesicle_ks::model::geometry::GeometryError;
+use vesicle_ks::scene::work::{WorkExceeded, DEFAULT_MAX_WORK};
 
 pyo3::create_exception!(
     vesicle_ks,
@@ -27,6 +29,56 @@ pyo3::create_exception!(
      - index: in run_many, the position of the failed scene in the input, else None"
 );
 
+pyo3::create_exception!(
+    vesicle_ks,
+    WorkLimitError,
+    pyo3::exceptions::PyValueError,
+    "The estimated work of a call exceeds its bound (the CLI's exit code 2): every call \
+     estimates its work from its inputs, in integrator steps, before it starts, and refuses \
+     more than max_work (default 1e9, a few minutes). Pass a larger max_work= to run it anyway.\n\n\
+     Attributes:\n\
+     - estimate: the estimated work (integrator steps)\n\
+     - limit: the bound it exceeds"
+);
+
+pyo3::create_exception!(
+    vesicle_ks,
+    AccuracyWarning,
+    pyo3::exceptions::PyUserWarning,
+    "A run's estimated global error exceeds the documented fraction (theta error above 1e-2 \
+     rad, or alpha error above 1e-2 of its largest value), or its accuracy check failed: the \
+     result may be wrong. The same warnings are in Trajectory.warnings; the estimate is \
+     Trajectory.accuracy."
+);
+
+/// `max_work` (at least one step, finite), or the default bound [`DEFAULT_MAX_WORK`].
+pub fn work_limit(max_work: Option<f64>) -> PyResult<f64> {
+    match max_work {
+        None => Ok(DEFAULT_MAX_WORK),
+        Some(w) if w.is_finite() && w >= 1.0 => Ok(w),
+        Some(w) => Err(PyValueError::new_err(format!(
+            "invalid max_work = {}: allowed 1 <= max_work (finite, in integrator steps)",
+            vesicle_ks::error::short(w)
+        ))),
+    }
+}
+
+/// [`WorkExceeded`] as `WorkLimitError`, its message naming the Python keyword.
+pub fn work_error(py: Python<'_>, e: &WorkExceeded) -> PyErr {
+    let message = e
+        .to_string()
+        .replace("`--max-work STEPS` on the command line", "max_work=STEPS");
+    let err = WorkLimitError::new_err(message);
+    let value = err.value(py);
+    match value
+        .setattr("estimate", e.estimate)
+        .and_then(|_| value.setattr("limit", e.limit))
+    {
+        Ok(()) => err,
+        Err(other) => other,
+    }
+}
+
 /// The `ValueError` of an invalid scene: the same text the CLI prints after `error: `.
 pub fn scene_error(e: &SceneError) -> PyErr {
     PyValueError::new_err(e.to_string())
@@ -39,7 +91,9 @@ pub fn geometry_error(e: &GeometryError) -> PyErr {
 
 /// A numerical failure as `IntegrationError` (with `t`, `state`, `kind`, `reason` set), or an
 /// invalid integrator setting as `ValueError`.
-pub fn integrate_error(py: Python<'_>, e: &IntegrateError) -> PyErr {
+/// `hint` (the advice of [`vesicle_ks::scene::accuracy::instability_hint`]) is appended to the
+/// message as the CLI appends it.
+pub fn integrate_error(py: Python<'_>, e: &IntegrateError, hint: Option<&str>) -> PyErr {
     if matches!(e, IntegrateError::InvalidSetting { .. }) {
         return PyValueError::new_err(e.to_string());
     }
@@ -57,7 +111,10 @@ pub fn integrate_error(py: Python<'_>, e: &IntegrateError) -> PyErr {
         IntegrateError::Backend { t, .. } => (Some(*t), None, "backend", None),
         _ => (None, None, "other", None),
     };
-    let err = IntegrationError::new_err(e.to_string());
+    let err = IntegrationError::new_err(match hint {
+        Some(h) => format!("{e}; {h}"),
+        None => e.to_string(),
+    });
     let set = || -> PyResult<()> {
         let value = err.value(py);
         value.setattr("t", t)?;

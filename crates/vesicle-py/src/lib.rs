@@ -26,6 +26,14 @@ fn _vesicle_ks(m: &Bound<'_, PyModule>) -> PyResult<()> {
         "IntegrationError",
         m.py().get_type::<errors::IntegrationError>(),
     )?;
+    m.add(
+        "WorkLimitError",
+        m.py().get_type::<errors::WorkLimitError>(),
+    )?;
+    m.add(
+        "AccuracyWarning",
+        m.py().get_type::<errors::AccuracyWarning>(),
+    )?;
     m.add_class::<scene::PyScene>()?;
     m.add_class::<trajectory::PyTrajectory>()?;
     m.add_function(wrap_pyfunction!(batch::run, m)?)?;

@@ -117,9 +117,15 @@ impl PyScene {
         self.inner.spec().canonical_json()
     }
 
-    /// Integrate the scene (see vesicle_ks.run); releases the GIL while it runs.
-    fn run(slf: &Bound<'_, Self>) -> PyResult<crate::trajectory::PyTrajectory> {
-        crate::batch::run_scene(slf)
+    /// Integrate the scene (see vesicle_ks.run: the same max_work bound and accuracy check);
+    /// releases the GIL while it runs.
+    #[pyo3(signature = (max_work = None, accuracy = true))]
+    fn run(
+        slf: &Bound<'_, Self>,
+        max_work: Option<f64>,
+        accuracy: bool,
+    ) -> PyResult<crate::trajectory::PyTrajectory> {
+        crate::batch::run_scene(slf, max_work, accuracy)
     }
 
     /// The optional short name of the scene, or None.

@@ -6,6 +6,7 @@ use numpy::{Element, PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple, PyType};
+use vesicle_ks::scene::accuracy::Accuracy;
 
 /// A read-only one-dimensional numpy array that owns `values`.
 pub fn frozen_array<T: Element>(
@@ -33,11 +34,16 @@ fn frozen_copy<'py, T: Element + Clone>(
 /// - strobe_n (uint64), strobe_t, strobe_alpha, strobe_theta: the stroboscopic samples
 ///   (empty in steady flow);
 /// - stats: dict of the work statistics (steps, rejected, rhs_evals, jac_evals, wall_seconds);
-/// - scene: the vesicle_ks.Scene that was run; model: its model facts (dict).
+/// - scene: the vesicle_ks.Scene that was run; model: its model facts (dict);
+/// - accuracy: the estimate of the global error (dict: check, theta_error, alpha_error,
+///   upper_bound), None when run with accuracy=False; warnings: tuple of str, the run's
+///   accuracy warnings (empty when the estimate is within 1e-2 rad of theta and 1e-2 of
+///   alpha's largest value).
 ///
 /// The numbers are the ones `vesicle run SCENE` writes, to the last bit (only
 /// stats['wall_seconds'] differs between runs). Trajectories pickle; the constructor exists
-/// for unpickling and takes the attributes above in that order.
+/// for unpickling and takes the attributes above in that order (accuracy and warnings
+/// optional).
 #[pyclass(frozen, module = "vesicle_ks", name = "Trajectory")]
 pub struct PyTrajectory {
     /// Output times.
@@ -67,6 +73,12 @@ pub struct PyTrajectory {
     /// The scene that was run.
     #[pyo3(get)]
     scene: Py<PyScene>,
+    /// The error estimate (dict), or None.
+    #[pyo3(get)]
+    accuracy: Py<PyAny>,
+    /// The accuracy warnings (tuple of str).
+    #[pyo3(get)]
+    warnings: Py<PyTuple>,
 }
 
 impl PyTrajectory {
@@ -74,9 +86,16 @@ impl PyTrajectory {
     pub fn from_kernel(
         py: Python<'_>,
         traj: vesicle_ks::scene::Trajectory,
+        accuracy: Option<Accuracy>,
         scene: Py<PyScene>,
     ) -> PyResult<Self> {
         let stats = to_py(py, &traj.stats)?.cast_into::<PyDict>()?.unbind();
+        let warnings: Vec<&String> = accuracy.iter().flat_map(|a| &a.warnings).collect();
+        let warnings = PyTuple::new(py, warnings)?.unbind();
+        let accuracy = match &accuracy {
+            Some(a) => to_py(py, a)?.unbind(),
+            None => py.None(),
+        };
         Ok(Self {
             t: frozen_array(py, traj.t)?.unbind(),
             alpha: frozen_array(py, traj.alpha)?.unbind(),
@@ -87,6 +106,8 @@ impl PyTrajectory {
             strobe_theta: frozen_array(py, traj.strobe.theta)?.unbind(),
             stats,
             scene,
+            accuracy,
+            warnings,
         })
     }
 }
@@ -94,6 +115,7 @@ impl PyTrajectory {
 #[pymethods]
 impl PyTrajectory {
     #[new]
+    #[pyo3(signature = (t, alpha, theta, strobe_n, strobe_t, strobe_alpha, strobe_theta, stats, scene, accuracy = None, warnings = None))]
     #[allow(clippy::too_many_arguments)]
     fn py_new<'py>(
         py: Python<'py>,
@@ -106,6 +128,8 @@ impl PyTrajectory {
         strobe_theta: PyReadonlyArray1<'py, f64>,
         stats: Bound<'py, PyDict>,
         scene: Bound<'py, PyScene>,
+        accuracy: Option<Bound<'py, PyDict>>,
+        warnings: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Self> {
         let n = t.len()?;
         if alpha.len()? != n || theta.len()? != n {
@@ -129,6 +153,20 @@ impl PyTrajectory {
             strobe_theta: frozen_copy(py, &strobe_theta)?,
             stats: stats.copy()?.unbind(),
             scene: scene.unbind(),
+            accuracy: match accuracy {
+                Some(a) => a.copy()?.into_any().unbind(),
+                None => py.None(),
+            },
+            warnings: match warnings {
+                Some(w) => PyTuple::new(
+                    py,
+                    w.try_iter()?
+                        .map(|x| x?.extract::<String>())
+                        .collect::<PyResult<Vec<_>>>()?,
+                )?
+                .unbind(),
+                None => PyTuple::empty(py).unbind(),
+            },
         })
     }
 
@@ -155,6 +193,8 @@ impl PyTrajectory {
         doc.set_item("alpha", self.alpha.bind(py))?;
         doc.set_item("theta", self.theta.bind(py))?;
         doc.set_item("strobe", strobe)?;
+        doc.set_item("accuracy", self.accuracy.bind(py))?;
+        doc.set_item("warnings", self.warnings.bind(py))?;
         Ok(doc)
     }
 
@@ -177,7 +217,7 @@ impl PyTrajectory {
             .map(|s| s.to_string())
             .unwrap_or_default();
         Ok(format!(
-            "Trajectory(samples={}, t=[{}, {}], alpha[-1]={}, theta[-1]={}, strobe_samples={}, method='{}', steps={})",
+            "Trajectory(samples={}, t=[{}, {}], alpha[-1]={}, theta[-1]={}, strobe_samples={}, method='{}', steps={}, warnings={})",
             t.len(),
             t.first().map(|x| format!("{x:?}")).unwrap_or("-".into()),
             last(t),
@@ -186,6 +226,7 @@ impl PyTrajectory {
             self.strobe_n.bind(py).len()?,
             scene.inner.spec().integrator.method,
             steps,
+            self.warnings.bind(py).len(),
         ))
     }
 
@@ -208,6 +249,8 @@ impl PyTrajectory {
                 s.strobe_theta.bind(py).as_any(),
                 s.stats.bind(py).as_any(),
                 s.scene.bind(py).as_any(),
+                s.accuracy.bind(py).as_any(),
+                s.warnings.bind(py).as_any(),
             ],
         )?;
         Ok((py.get_type::<PyTrajectory>(), args))

@@ -16,6 +16,7 @@ import multiprocessing
 import os
 import pathlib
 import pickle
+import warnings
 import subprocess
 import threading
 import time
@@ -87,6 +88,18 @@ def assert_trajectory_equals_doc(traj, doc):
     assert without_wall(traj.stats) == without_wall(doc["stats"])
     assert traj.model == doc["model"]
     assert traj.scene.to_dict() == doc["scene"]
+    assert_same_accuracy(traj.accuracy, doc["accuracy"])
+    assert list(traj.warnings) == doc["warnings"]
+
+
+def assert_same_accuracy(a, b):
+    """Two error estimates (dicts) equal to the last bit (None for a missing estimate)."""
+    assert a.keys() == b.keys(), (a, b)
+    for key in a:
+        if isinstance(a[key], float) or isinstance(b[key], float):
+            assert_same_bits([a[key]], [b[key]], f"accuracy[{key!r}]")
+        else:
+            assert a[key] == b[key], key
 
 
 def assert_same_trajectory(a, b):
@@ -95,6 +108,10 @@ def assert_same_trajectory(a, b):
     assert a.strobe_n.tolist() == b.strobe_n.tolist()
     assert without_wall(a.stats) == without_wall(b.stats)
     assert a.scene == b.scene
+    assert (a.accuracy is None) == (b.accuracy is None)
+    if a.accuracy is not None:
+        assert_same_accuracy(a.accuracy, b.accuracy)
+    assert a.warnings == b.warnings
 
 
 def scene_dict(**changes):
@@ -276,6 +293,72 @@ def test_run_many_errors():
         vesicle_ks.run_many([good], threads=0)
     with pytest.raises(ValueError, match="errors"):
         vesicle_ks.run_many([good], errors="ignore")
+
+
+def jeffery_rk4_dt1():
+    """Issue 13's wrong answer: a Jeffery scene at shear amplitude 1e6, rk4 at dt = 1 (ten
+    steps): theta(10) = -79062 where the exact value is 0; the half-step check disagrees."""
+    return {
+        "vesicle": {"reduced_volume": 0.9, "eta_in": 1.0, "shape": "jeffery"},
+        "flow": {"mean": 0.0, "amplitude": 1e6, "frequency": 0.1},
+        "initial": {"theta": 0.0},
+        "time": {"end": 10.0, "samples": 11},
+        "integrator": {"method": "rk4", "dt": 1.0},
+    }
+
+
+def test_wrong_answer_gives_the_cli_warning(cli, tmp_path):
+    scene = jeffery_rk4_dt1()
+    doc = cli_json(cli, "run", write_scene(tmp_path, scene))
+    assert doc["warnings"], "the CLI warns"
+    with pytest.warns(vesicle_ks.AccuracyWarning, match="estimated global error of theta"):
+        traj = vesicle_ks.run(scene)
+    assert_trajectory_equals_doc(traj, doc)
+    assert traj.accuracy["check"].startswith("richardson")
+    # warnings as errors (the --strict of Python) raise instead of returning
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", vesicle_ks.AccuracyWarning)
+        with pytest.raises(vesicle_ks.AccuracyWarning):
+            vesicle_ks.run(scene)
+        with pytest.raises(vesicle_ks.AccuracyWarning):
+            vesicle_ks.run_many([scene_dict(), scene])
+    # accuracy=False: no check, no estimate, no warning
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        quick = vesicle_ks.run(scene, accuracy=False)
+    assert quick.accuracy is None and quick.warnings == ()
+    assert_same_bits(quick.theta, traj.theta, "theta")
+
+
+def test_work_bound_is_work_limit_error_with_the_cli_message(cli, tmp_path):
+    scene = scene_dict(time__end=1000.0)
+    path = write_scene(tmp_path, scene)
+    code, message = cli_error(cli, "run", path, "--max-work", 1000)
+    assert code == 2 and "estimated work" in message
+    with pytest.raises(vesicle_ks.WorkLimitError) as e:
+        vesicle_ks.run(scene, max_work=1000)
+    assert isinstance(e.value, ValueError)
+    assert str(e.value) == message.replace("`--max-work STEPS` on the command line", "max_work=STEPS")
+    assert e.value.limit == 1000.0 and e.value.estimate > 1000.0
+    assert vesicle_ks.run(scene, max_work=1e6, accuracy=False).t[-1] == 1000.0
+    with pytest.raises(vesicle_ks.WorkLimitError, match=r"^scenes\[1\]: estimated work"):
+        vesicle_ks.run_many([scene_dict(), scene], max_work=1000)
+    with pytest.raises(ValueError, match="invalid max_work = 0"):
+        vesicle_ks.run(scene, max_work=0)
+    # the analyses take the same bound, with the CLI's estimate
+    code, message = cli_error(cli, "attractors", path, "--max-work", 1000)
+    assert code == 2
+    with pytest.raises(vesicle_ks.WorkLimitError) as e:
+        vesicle_ks.attractors(scene, max_work=1000)
+    assert str(e.value) == message.replace("`--max-work STEPS` on the command line", "max_work=STEPS")
+    for call in (
+        lambda: vesicle_ks.strobe_fixed_points(scene, max_work=1000),
+        lambda: vesicle_ks.rotation_number(scene, max_work=1000),
+        lambda: vesicle_ks.fold(1.0, 1.0, max_work=1000),
+        lambda: vesicle_ks.steady(1.0, 1e-3, max_work=1000),
+    ):
+        with pytest.raises(vesicle_ks.WorkLimitError, match="estimated work"):
+            call()
 
 
 def test_analysis_errors(cli):

@@ -209,11 +209,18 @@ impl Analysis {
         }
     }
 
-    /// The document of this analysis at one scene.
-    pub fn document(&self, scene: &Scene) -> Result<Value, DocError> {
+    /// The document of this analysis at one scene; more estimated work than `limit`
+    /// integrator steps is refused ([`DocError::Work`]), so a sweep point beyond the bound is a
+    /// failed row saying so, not hours of work.
+    pub fn document(&self, scene: &Scene, limit: f64) -> Result<Value, DocError> {
         let s = scene.spec();
         match self {
             Analysis::Summary => {
+                vesicle_ks::scene::work::check(
+                    vesicle_ks::scene::work::scene_run(scene),
+                    limit,
+                    "the trajectory summary",
+                )?;
                 let traj = scene.run()?;
                 let last = traj.t.len().checked_sub(1);
                 Ok(json!({
@@ -224,22 +231,25 @@ impl Analysis {
                     "integrator": integrator_doc(scene.method()),
                 }))
             }
-            Analysis::Steady => {
-                documents::steady(s.vesicle.eta_in, s.flow.mean, s.vesicle.reduced_volume)
-            }
-            Analysis::Attractor { periods } => documents::attractor(scene, *periods),
+            Analysis::Steady => documents::steady(
+                s.vesicle.eta_in,
+                s.flow.mean,
+                s.vesicle.reduced_volume,
+                limit,
+            ),
+            Analysis::Attractor { periods } => documents::attractor(scene, *periods, limit),
             Analysis::Attractors {
                 initial_thetas,
                 initial_alpha,
                 periods,
-            } => documents::attractors(scene, *initial_thetas, *initial_alpha, *periods),
+            } => documents::attractors(scene, *initial_thetas, *initial_alpha, *periods, limit),
             Analysis::Fold { precision } => {
-                documents::fold(s.vesicle.eta_in, s.flow.amplitude, *precision)
+                documents::fold(s.vesicle.eta_in, s.flow.amplitude, *precision, limit)
             }
             Analysis::RotationNumber {
                 transient_periods,
                 periods,
-            } => documents::rotation_number(scene, *transient_periods, *periods),
+            } => documents::rotation_number(scene, *transient_periods, *periods, limit),
             Analysis::Distribution {
                 method,
                 periods,
@@ -251,6 +261,7 @@ impl Analysis {
                 *periods,
                 *phase,
                 *bins,
+                limit,
             ),
         }
     }
@@ -337,11 +348,13 @@ impl Analysis {
         }
     }
 
-    /// Evaluates point `index` (scene `scene`, axis values `coordinates`) into its row. A
-    /// failure, or a panic in the kernel (a bug), is a failed row with its message.
+    /// Evaluates point `index` (scene `scene`, axis values `coordinates`) into its row, each
+    /// point bounded by the default work limit ([`vesicle_ks::scene::work::DEFAULT_MAX_WORK`]).
+    /// A failure, or a panic in the kernel (a bug), is a failed row with its message.
     pub fn row(&self, index: usize, coordinates: Vec<f64>, scene: &Scene) -> Row {
+        let limit = vesicle_ks::scene::work::DEFAULT_MAX_WORK;
         let outcome =
-            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.document(scene)))
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.document(scene, limit)))
                 .unwrap_or_else(|payload| {
                     let what = payload
                         .downcast_ref::<&str>()

@@ -19,7 +19,11 @@ use vesicle_ks::analysis::strobe::StroboscopicMap;
 use vesicle_ks::analysis::{default_method, steady};
 use vesicle_ks::analysis::{distribution as dist, fokker_planck};
 use vesicle_ks::error::{IntegrateError, SceneError};
-use vesicle_ks::model::{EllipsoidFamily, PaperFitV09, VectorField, Viscosities};
+use vesicle_ks::integrate::Method;
+use vesicle_ks::model::{
+    EllipsoidFamily, PaperFitV09, ShapeFunctions, ShearProtocol, VectorField, Viscosities,
+};
+use vesicle_ks::scene::work::{self, WorkExceeded};
 use vesicle_ks::scene::{ModelVisitor, Scene};
 use vesicle_ks::settings::{ETA_IN, STEADY_SHEAR};
 
@@ -36,6 +40,9 @@ pub enum DocError {
     Scene(SceneError),
     /// A numerical failure (the CLI's exit code 1, unless an invalid integrator setting).
     Integrate(IntegrateError),
+    /// The estimated work exceeds the caller's bound (the CLI's exit code 2): every document
+    /// estimates its work from its inputs before it starts ([`vesicle_ks::scene::work`]).
+    Work(WorkExceeded),
 }
 
 impl std::fmt::Display for DocError {
@@ -44,6 +51,7 @@ impl std::fmt::Display for DocError {
             DocError::Invalid(m) => f.write_str(m),
             DocError::Scene(e) => e.fmt(f),
             DocError::Integrate(e) => e.fmt(f),
+            DocError::Work(e) => e.fmt(f),
         }
     }
 }
@@ -53,6 +61,12 @@ impl std::error::Error for DocError {}
 impl From<SceneError> for DocError {
     fn from(e: SceneError) -> Self {
         DocError::Scene(e)
+    }
+}
+
+impl From<WorkExceeded> for DocError {
+    fn from(e: WorkExceeded) -> Self {
+        DocError::Work(e)
     }
 }
 
@@ -88,16 +102,19 @@ fn with_provenance(mut doc: Value, scene: &Scene) -> Value {
 
 /// `vesicle steady --eta ETA --shear SHEAR --v-star V`: the steady-shear phase and TT fixed
 /// point ([`steady::report`]) of the paper-fit vesicle (`v_star` 0.9) or of the ellipsoid
-/// family at `v_star` (0.6 to 0.99).
-pub fn steady(eta: f64, shear: f64, v_star: f64) -> Result<Value, DocError> {
+/// family at `v_star` (0.6 to 0.99), refused when its estimated work (a transient of
+/// `300/shear + 300`) exceeds `limit` integrator steps.
+pub fn steady(eta: f64, shear: f64, v_star: f64, limit: f64) -> Result<Value, DocError> {
     if !ETA_IN.contains(eta) {
         return Err(invalid(format!(
-            "invalid eta = {eta}: allowed 0 < eta <= 1e6"
+            "invalid eta = {}: allowed 0 < eta <= 1e6",
+            vesicle_ks::error::short(eta)
         )));
     }
     if !STEADY_SHEAR.contains(shear) {
         return Err(invalid(format!(
-            "invalid shear = {shear}: allowed {}",
+            "invalid shear = {}: allowed {}",
+            vesicle_ks::error::short(shear),
             STEADY_SHEAR.allowed
         )));
     }
@@ -105,11 +122,17 @@ pub fn steady(eta: f64, shear: f64, v_star: f64) -> Result<Value, DocError> {
         eta_in: eta,
         eta_mb: 0.0,
     };
+    let what = format!(
+        "`steady` at shear {} (a transient of 300/shear + 300)",
+        vesicle_ks::error::short(shear)
+    );
     if v_star == PaperFitV09::REDUCED_VOLUME {
+        work::check(work::steady(&PaperFitV09, v, shear), limit, what)?;
         Ok(steady::report(&PaperFitV09, v, shear)?)
     } else {
         let shape = EllipsoidFamily::cached(v_star)
             .map_err(|e| invalid(format!("invalid v_star = {v_star}: {e}")))?;
+        work::check(work::steady(&shape, v, shear), limit, what)?;
         Ok(steady::report(&shape, v, shear)?)
     }
 }
@@ -161,14 +184,21 @@ pub fn attractor_inputs(
 /// `initial_thetas` evenly spaced initial angles `theta_int/pi = -0.5 + k/N` at the initial
 /// deformation `initial_alpha` (default: the scene's `initial.alpha`, else the rest shape), each
 /// followed for at most `periods` shear periods, with their basins (fractions of the initial
-/// angles). Parallel (rayon); the document does not depend on the thread count.
+/// angles). Parallel (rayon); the document does not depend on the thread count. Refused when
+/// the estimated work (every start followed for `periods` periods) exceeds `limit` steps.
 pub fn attractors(
     scene: &Scene,
     initial_thetas: usize,
     initial_alpha: Option<f64>,
     periods: usize,
+    limit: f64,
 ) -> Result<Value, DocError> {
     let alpha = attractor_inputs(scene, initial_thetas, initial_alpha, periods)?;
+    work::check(
+        work::scene_periods(scene, (initial_thetas * periods) as f64),
+        limit,
+        format!("`attractors`: {initial_thetas} initial angles x up to {periods} periods each (--periods)"),
+    )?;
     let mut opts = AttractorOptions::default();
     opts.convergence.max_periods = periods;
     let mut doc = attractor_table(
@@ -248,14 +278,20 @@ fn attractor_table(scene: &Scene, starts: Starts, opts: &AttractorOptions) -> Va
 /// The attractor reached from the scene's own initial state, followed for at most `periods`
 /// shear periods (one initial condition: a sweep over `initial.theta` maps the basins):
 /// `{"outcome": "attractor" | "unconverged" | "neutral", "attractor": {...} | null,
-/// "initial_theta_over_pi": ..., ...}`. A trajectory that fails numerically is an error.
-pub fn attractor(scene: &Scene, periods: usize) -> Result<Value, DocError> {
+/// "initial_theta_over_pi": ..., ...}`. A trajectory that fails numerically is an error;
+/// more estimated work than `limit` steps is refused.
+pub fn attractor(scene: &Scene, periods: usize, limit: f64) -> Result<Value, DocError> {
     if !(1..=10_000_000).contains(&periods) {
         return Err(invalid(format!(
             "invalid periods = {periods}: allowed 1..=10000000"
         )));
     }
     require_periodic(scene)?;
+    work::check(
+        work::scene_periods(scene, periods as f64),
+        limit,
+        format!("`attractor`: up to {periods} periods"),
+    )?;
     let mut opts = AttractorOptions::default();
     opts.convergence.max_periods = periods;
     let table = attractor_table(scene, Starts::SceneInitial, &opts);
@@ -287,8 +323,9 @@ pub fn attractor(scene: &Scene, periods: usize) -> Result<Value, DocError> {
 }
 
 /// `vesicle strobe-fixed-points`: the fixed points of the stroboscopic map (stable ones and
-/// saddles) by a multi-start Newton search from `seeds` angles, with their Floquet multipliers.
-pub fn strobe_fixed_points(scene: &Scene, seeds: usize) -> Result<Value, DocError> {
+/// saddles) by a multi-start Newton search from `seeds` angles, with their Floquet multipliers;
+/// refused when its estimated work exceeds `limit` steps.
+pub fn strobe_fixed_points(scene: &Scene, seeds: usize, limit: f64) -> Result<Value, DocError> {
     if !(1..=10_000).contains(&seeds) {
         return Err(invalid(format!(
             "invalid --seeds = {seeds}: allowed 1..=10000"
@@ -299,6 +336,12 @@ pub fn strobe_fixed_points(scene: &Scene, seeds: usize) -> Result<Value, DocErro
         seeds_theta: seeds,
         ..SearchOptions::default()
     };
+    let (starts, per_start) = search_periods(&opts);
+    work::check(
+        work::scene_periods(scene, (starts * per_start) as f64),
+        limit,
+        format!("`strobe-fixed-points`: {starts} Newton starts x up to {per_start} periods"),
+    )?;
     struct V<'a> {
         scene: &'a Scene,
         opts: SearchOptions,
@@ -324,14 +367,33 @@ pub fn strobe_fixed_points(scene: &Scene, seeds: usize) -> Result<Value, DocErro
     Ok(with_provenance(doc, scene))
 }
 
+/// The most shear periods a fixed-point search ([`find_fixed_points`]) integrates, as (starts,
+/// periods per start): every seed (each alpha seed, on `P` and on the half-period map `Q`)
+/// relaxed and then Newton to its iteration cap, each iteration the map and its N-column
+/// Jacobian (3 maps for N = 2).
+fn search_periods(opts: &SearchOptions) -> (usize, usize) {
+    let starts = opts.seeds_theta * (1 + opts.extra_alpha_seeds) * 2;
+    (starts, opts.relax_periods + opts.newton.max_iterations * 3)
+}
+
 /// `vesicle rotation-number`: pi-rotations of theta per shear period (negative = clockwise),
 /// measured over `periods` periods after `transient` discarded ones, from the scene's initial
-/// state; error bound `1/periods`.
-pub fn rotation_number(scene: &Scene, transient: usize, periods: usize) -> Result<Value, DocError> {
+/// state; error bound `1/periods`. Refused when the estimated work exceeds `limit` steps.
+pub fn rotation_number(
+    scene: &Scene,
+    transient: usize,
+    periods: usize,
+    limit: f64,
+) -> Result<Value, DocError> {
     if periods == 0 || periods > 10_000_000 || transient > 10_000_000 {
         return Err(invalid("invalid --periods / --transient-periods: allowed 1 <= periods <= 1e7, transient <= 1e7".into()));
     }
     require_periodic(scene)?;
+    work::check(
+        work::scene_periods(scene, (transient as f64) + (periods as f64)),
+        limit,
+        format!("`rotation-number`: {transient} + {periods} periods"),
+    )?;
     struct V<'a> {
         scene: &'a Scene,
         transient: usize,
@@ -375,8 +437,9 @@ pub fn check_positive(name: &str, v: f64, hi: f64) -> Result<(), DocError> {
 /// `vesicle fold`: where the second limit cycle (around theta = -pi/2, zero mean shear) of the
 /// paper-fit vesicle at `eta` and shear amplitude `amplitude` stops being an attractor: the
 /// first destabilising bifurcation along its branch in decreasing f, located to `precision`
-/// in ln f, with its type.
-pub fn fold(eta: f64, amplitude: f64, precision: f64) -> Result<Value, DocError> {
+/// in ln f, with its type. Refused when its estimated work ([`fold_work`]) exceeds `limit`
+/// integrator steps.
+pub fn fold(eta: f64, amplitude: f64, precision: f64, limit: f64) -> Result<Value, DocError> {
     check_positive("eta", eta, 1e6)?;
     check_positive("amplitude", amplitude, 1e4)?;
     if !(precision.is_finite() && (1e-10..=0.1).contains(&precision)) {
@@ -389,7 +452,17 @@ pub fn fold(eta: f64, amplitude: f64, precision: f64) -> Result<Value, DocError>
         locate_tol: precision,
         ..cycle_options()
     };
-    let found = second_cycle_bifurcation(eta, amplitude, &method, 1e-3, &opts);
+    work::check(
+        fold_work(eta, amplitude, &method, &opts),
+        limit,
+        format!(
+            "`fold` at eta = {}, amplitude = {}: the cycle searches at f = 0.25..2 and its continuation down to f = {}",
+            vesicle_ks::error::short(eta),
+            vesicle_ks::error::short(amplitude),
+            FOLD_F_MIN
+        ),
+    )?;
+    let found = second_cycle_bifurcation(eta, amplitude, &method, FOLD_F_MIN, &opts);
     // Nothing found is its own outcome (an answer about the parameters, not a failure): no
     // second cycle at f = 0.25..2, or no destabilising event along its branch down to f = 0.001.
     let outcome = match (&found.branch, found.frequency()) {
@@ -413,6 +486,56 @@ pub fn fold(eta: f64, amplitude: f64, precision: f64) -> Result<Value, DocError>
     }))
 }
 
+/// Estimated work of [`distribution`] to time `t`, in steps of one state variable: for the
+/// ensemble, trajectories x `t / dt` ([`work::ensemble`]); for Fokker–Planck, the starting
+/// mode count ([`fokker_planck::modes_for`], doubled by the solver only where the spectrum's
+/// tail needs it) times the steps of a 4th-order method at the solver's tolerance 1e-9 over
+/// `t` at the flow's rate ([`work::flow_rate`]; the diffusion is integrated implicitly and
+/// does not limit the step).
+pub fn distribution_work(setup: &vesicle_ks::scene::NoiseSetup, method: DistMethod, t: f64) -> f64 {
+    match method {
+        DistMethod::Ensemble => {
+            work::ensemble(setup.ensemble.trajectories as f64, t, setup.ensemble.dt)
+        }
+        DistMethod::FokkerPlanck => {
+            let rate = work::flow_rate(&setup.problem.model.shear);
+            fokker_planck::modes_for(setup.peclet) as f64 * (1.0 + t * rate * 1e-9f64.powf(-0.25))
+        }
+    }
+}
+
+/// Lowest frequency the fold search follows the second cycle to.
+const FOLD_F_MIN: f64 = 1e-3;
+
+/// Estimated integrator steps of [`fold`]: a fixed-point search ([`search_periods`]) at each
+/// of the four start frequencies, then the continuation in `ln f` from the highest start down
+/// to [`FOLD_F_MIN`] with steps of `opts.max_step`, each corrector up to
+/// `opts.max_corrector_iterations` Newton iterations of 4 one-period maps (the map, its two
+/// Jacobian columns and `F_p`). A period at `f` costs [`work::periods`] of the model at `f`
+/// (its duration `1/f` grows as the branch goes down in f). The located event adds a
+/// bisection of about `log2(max_step / locate_tol)` correctors.
+pub fn fold_work(eta: f64, amplitude: f64, method: &Method, opts: &ContinuationOptions) -> f64 {
+    let y0 = [PaperFitV09.alpha_rest(), -std::f64::consts::FRAC_PI_2];
+    let period = |f: f64| {
+        let model = vesicle_ks::analysis::fold::deformable(eta, amplitude, f);
+        let rates = work::rates(&model, &y0, &ShearProtocol::oscillatory(amplitude, f));
+        work::periods(method, rates, f, 1.0)
+    };
+    let (starts, per_start) = search_periods(&SearchOptions::default());
+    let searches: f64 = [0.25, 0.5, 1.0, 2.0]
+        .iter()
+        .map(|&f| (starts * per_start) as f64 * period(f))
+        .sum();
+    let corrector = (opts.max_corrector_iterations * 4) as f64;
+    let nodes = ((2.0 / FOLD_F_MIN).ln() / opts.max_step).ceil() as usize;
+    let branch: f64 = (0..=nodes)
+        .map(|k| period(2.0 * (-(k as f64) * opts.max_step).exp()))
+        .sum::<f64>()
+        * corrector;
+    let locate = (opts.max_step / opts.locate_tol).log2().max(1.0) * corrector * period(FOLD_F_MIN);
+    searches + branch + locate
+}
+
 /// How the angular distribution is computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DistMethod {
@@ -434,13 +557,15 @@ impl DistMethod {
 
 /// `vesicle distribution`: the angular distribution of a noisy fixed-shape scene at
 /// `t = (periods + phase)/f` (`phase` 0 or 0.5), as a histogram of `bins` bins (ensemble) or the
-/// density on `bins` grid points (Fokker–Planck), with its maximum and width.
+/// density on `bins` grid points (Fokker–Planck), with its maximum and width. Refused when the
+/// estimated work ([`distribution_work`]) exceeds `limit`.
 pub fn distribution(
     scene: &Scene,
     method: DistMethod,
     periods: u64,
     phase: f64,
     bins: usize,
+    limit: f64,
 ) -> Result<Value, DocError> {
     let setup = scene.noise_setup()?;
     if phase != 0.0 && phase != 0.5 {
@@ -463,6 +588,23 @@ pub fn distribution(
         )));
     }
     let t = (periods as f64 + phase) / f;
+    work::check(
+        distribution_work(&setup, method, t),
+        limit,
+        match method {
+            DistMethod::Ensemble => format!(
+                "`distribution --method ensemble`: {} trajectories to t = {} at dt = {}",
+                setup.ensemble.trajectories,
+                vesicle_ks::error::short(t),
+                vesicle_ks::error::short(setup.ensemble.dt)
+            ),
+            DistMethod::FokkerPlanck => format!(
+                "`distribution --method fokker-planck`: {} Fourier modes (at least) to t = {}",
+                fokker_planck::modes_for(setup.peclet),
+                vesicle_ks::error::short(t)
+            ),
+        },
+    )?;
     let (d, extra) = match method {
         DistMethod::Ensemble => {
             let bar = progress(setup.ensemble.trajectories as u64, "trajectories");

@@ -22,6 +22,7 @@ impl From<DocError> for Failure {
             DocError::Invalid(m) => Failure::invalid(m),
             DocError::Scene(e) => e.into(),
             DocError::Integrate(e) => e.into(),
+            DocError::Work(e) => e.into(),
         }
     }
 }
@@ -57,33 +58,14 @@ pub fn attractors(
     limit: f64,
 ) -> Result<(), Failure> {
     let scene = o.scene()?;
-    documents::attractor_inputs(&scene, initial_thetas, initial_alpha, periods)?;
-    work::check(
-        work::scene_periods(&scene, (initial_thetas * periods) as f64),
-        limit,
-        format!("`attractors`: {initial_thetas} initial angles x up to {periods} periods each (--periods)"),
-    )?;
-    let doc = documents::attractors(&scene, initial_thetas, initial_alpha, periods)?;
+    let doc = documents::attractors(&scene, initial_thetas, initial_alpha, periods, limit)?;
     output::write_json(&doc, None)
 }
 
 /// `vesicle strobe-fixed-points` ([`documents::strobe_fixed_points`]).
 pub fn fixed_points(o: &SceneOverrides, seeds: usize, limit: f64) -> Result<(), Failure> {
     let scene = o.scene()?;
-    let opts = SearchOptions {
-        seeds_theta: seeds,
-        ..SearchOptions::default()
-    };
-    // At most: every seed (each alpha seed, on P and on the half-period map Q) relaxed and
-    // then Newton to its iteration cap, each iteration the map and its N-column Jacobian.
-    let starts = seeds * (1 + opts.extra_alpha_seeds) * 2;
-    let per_start = opts.relax_periods + opts.newton.max_iterations * 3;
-    work::check(
-        work::scene_periods(&scene, (starts * per_start) as f64),
-        limit,
-        format!("`strobe-fixed-points`: {starts} Newton starts x up to {per_start} periods"),
-    )?;
-    let doc = documents::strobe_fixed_points(&scene, seeds)?;
+    let doc = documents::strobe_fixed_points(&scene, seeds, limit)?;
     output::write_json(&doc, None)
 }
 
@@ -95,18 +77,13 @@ pub fn rotation(
     limit: f64,
 ) -> Result<(), Failure> {
     let scene = o.scene()?;
-    work::check(
-        work::scene_periods(&scene, (transient as f64) + (periods as f64)),
-        limit,
-        format!("`rotation-number`: {transient} + {periods} periods"),
-    )?;
-    let doc = documents::rotation_number(&scene, transient, periods)?;
+    let doc = documents::rotation_number(&scene, transient, periods, limit)?;
     output::write_json(&doc, None)
 }
 
 /// `vesicle fold` ([`documents::fold`]).
-pub fn fold(eta: f64, amplitude: f64, precision: f64) -> Result<(), Failure> {
-    let doc = documents::fold(eta, amplitude, precision)?;
+pub fn fold(eta: f64, amplitude: f64, precision: f64, limit: f64) -> Result<(), Failure> {
+    let doc = documents::fold(eta, amplitude, precision, limit)?;
     if doc["outcome"] != "found" {
         output::note(&format!(
             "note: fold at eta = {}, amplitude = {}: nothing found ({}); \"frequency\" is null",

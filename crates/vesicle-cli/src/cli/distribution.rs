@@ -5,7 +5,7 @@
 use super::{output, Failure};
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
-use vesicle_ks::scene::{work, Scene};
+use vesicle_ks::scene::Scene;
 use vesicle_sweep::documents;
 
 /// How to compute the distribution.
@@ -43,27 +43,10 @@ pub struct DistributionArgs {
 pub fn run(args: DistributionArgs, limit: f64) -> Result<(), Failure> {
     output::check_out(args.out.as_deref())?;
     let scene = Scene::from_file(&args.scene)?;
-    if args.method == DistMethod::Ensemble {
-        // The work bound before any other work (the document checks the rest of the input).
-        let f = scene.spec().flow.frequency;
-        if let (Ok(setup), true) = (scene.noise_setup(), f > 0.0) {
-            let t = (args.periods as f64 + args.phase) / f;
-            let n = setup.ensemble.trajectories;
-            work::check(
-                work::ensemble(n as f64, t, setup.ensemble.dt),
-                limit,
-                format!(
-                    "`distribution --method ensemble`: {n} trajectories to t = {} at dt = {}",
-                    vesicle_ks::error::short(t),
-                    vesicle_ks::error::short(setup.ensemble.dt)
-                ),
-            )?;
-        }
-    }
     let method = match args.method {
         DistMethod::Ensemble => documents::DistMethod::Ensemble,
         DistMethod::FokkerPlanck => documents::DistMethod::FokkerPlanck,
     };
-    let doc = documents::distribution(&scene, method, args.periods, args.phase, args.bins)?;
+    let doc = documents::distribution(&scene, method, args.periods, args.phase, args.bins, limit)?;
     output::write_json(&doc, args.out.as_deref())
 }

@@ -12,10 +12,8 @@ mod sweep;
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::path::PathBuf;
 
-use vesicle_ks::analysis::steady;
 use vesicle_ks::error::{IntegrateError, SceneError};
 use vesicle_ks::integrate::METHODS;
-use vesicle_ks::model::{PaperFitV09, Viscosities};
 use vesicle_ks::scene::{accuracy, work, MODELS};
 
 /// Version of the JSON documents `vesicle` writes.
@@ -468,11 +466,8 @@ fn dispatch(command: Command, limit: f64) -> Result<(), Failure> {
             output::check_out(out.as_deref())?;
             let scene = overrides.scene(&scene)?;
             // The run and its accuracy check (the same run at dt/2 or rtol/10).
-            let (check, ..) = accuracy::check_method(scene.method());
-            let check_steps =
-                work::integration(&check, work::scene_rate(&scene), scene.spec().time.end, 0.0);
             work::check(
-                work::scene_run(&scene) + check_steps,
+                accuracy::work(&scene),
                 limit,
                 format!(
                     "`run` to t = {} with {} and its accuracy check",
@@ -503,33 +498,8 @@ fn dispatch(command: Command, limit: f64) -> Result<(), Failure> {
             Ok(())
         }
         Command::Steady { eta, shear, v_star } => {
-            if !(eta.is_finite() && eta > 0.0 && eta <= 1e6) {
-                return Err(Failure::invalid(format!(
-                    "invalid --eta = {eta}: allowed 0 < eta <= 1e6"
-                )));
-            }
-            if !(shear.is_finite() && shear > 0.0 && shear <= 1e4) {
-                return Err(Failure::invalid(format!(
-                    "invalid --shear = {shear}: allowed 0 < shear <= 1e4"
-                )));
-            }
-            let v = Viscosities {
-                eta_in: eta,
-                eta_mb: 0.0,
-            };
-            let what = format!(
-                "`steady` at shear {} (a transient of 300/shear + 300)",
-                vesicle_ks::error::short(shear)
-            );
-            let doc = if v_star == PaperFitV09::REDUCED_VOLUME {
-                work::check(work::steady(&PaperFitV09, v, shear), limit, what)?;
-                steady::report(&PaperFitV09, v, shear)?
-            } else {
-                let shape = vesicle_ks::model::EllipsoidFamily::cached(v_star)
-                    .map_err(|e| Failure::invalid(format!("invalid --v-star = {v_star}: {e}")))?;
-                work::check(work::steady(&shape, v, shear), limit, what)?;
-                steady::report(&shape, v, shear)?
-            };
+            // the document checks the ranges (one message for the CLI and Python) and the work
+            let doc = vesicle_sweep::documents::steady(eta, shear, v_star, limit)?;
             output::write_json(&doc, None)
         }
         Command::Verify { json, golden } => {
@@ -607,7 +577,7 @@ fn dispatch(command: Command, limit: f64) -> Result<(), Failure> {
             eta,
             amplitude,
             precision,
-        } => analysis::fold(eta, amplitude, precision),
+        } => analysis::fold(eta, amplitude, precision, limit),
         Command::Bifurcations {
             eta,
             amplitude,

@@ -24,11 +24,16 @@ objects, computed by the same Rust code, with the GIL released), and :func:`swee
 (a parameter sweep into Parquet shards, on this machine or on a Dask cluster). Classes: :class:`Scene`,
 :class:`Trajectory` (both pickle). Errors: ``ValueError`` for invalid input (the CLI's
 messages), :class:`IntegrationError` (a ``RuntimeError`` with ``t`` and ``state``) for a
-numerical failure.
+numerical failure, :class:`WorkLimitError` (a ``ValueError``) when a call's estimated work
+exceeds its ``max_work`` bound (default 1e9 integrator steps, a few minutes). Every
+trajectory carries the estimate of its global error (``Trajectory.accuracy``) and its
+``warnings``; a warning is also issued as :class:`AccuracyWarning`.
 """
 
 from ._vesicle_ks import (
+    AccuracyWarning,
     IntegrationError,
+    WorkLimitError,
     Scene,
     Trajectory,
     __version__,
@@ -45,7 +50,9 @@ from ._vesicle_ks import (
 from ._sweep import sweep
 
 __all__ = [
+    "AccuracyWarning",
     "IntegrationError",
+    "WorkLimitError",
     "Scene",
     "Trajectory",
     "__version__",

@@ -19,6 +19,15 @@ class IntegrationError(RuntimeError):
     reason: Optional[str]
     index: Optional[int]
 
+class WorkLimitError(ValueError):
+    """The estimated work of a call exceeds its max_work bound (the CLI's exit code 2)."""
+
+    estimate: float
+    limit: float
+
+class AccuracyWarning(UserWarning):
+    """A run's estimated global error exceeds the documented fraction, or its check failed."""
+
 class Scene:
     """A validated scene (the README's JSON schema); immutable, hashable, picklable."""
 
@@ -29,7 +38,7 @@ class Scene:
     def from_file(path: Union[str, "os.PathLike[str]"]) -> "Scene": ...
     def to_dict(self) -> Dict[str, Any]: ...
     def to_json(self) -> str: ...
-    def run(self) -> "Trajectory": ...
+    def run(self, max_work: Optional[float] = None, accuracy: bool = True) -> "Trajectory": ...
     @property
     def name(self) -> Optional[str]: ...
     @property
@@ -54,6 +63,8 @@ class Trajectory:
         strobe_theta: npt.ArrayLike,
         stats: Dict[str, Any],
         scene: Scene,
+        accuracy: Optional[Dict[str, Any]] = None,
+        warnings: Optional[Iterable[str]] = None,
     ) -> None: ...
     @property
     def t(self) -> npt.NDArray[np.float64]: ...
@@ -75,22 +86,37 @@ class Trajectory:
     def scene(self) -> Scene: ...
     @property
     def model(self) -> Dict[str, Any]: ...
+    @property
+    def accuracy(self) -> Optional[Dict[str, Any]]: ...
+    @property
+    def warnings(self) -> Tuple[str, ...]: ...
     def to_dict(self) -> Dict[str, Any]: ...
     def __len__(self) -> int: ...
     def __reduce__(self) -> Tuple[Any, Tuple[Any, ...]]: ...
 
-def run(scene: SceneLike) -> Trajectory:
-    """Integrate one scene, exactly as `vesicle run SCENE` does; releases the GIL."""
+def run(scene: SceneLike, max_work: Optional[float] = None, accuracy: bool = True) -> Trajectory:
+    """Integrate one scene, exactly as `vesicle run SCENE` does, with its error estimate."""
 
 @overload
 def run_many(
-    scenes: Iterable[SceneLike], threads: Optional[int] = None, errors: Literal["raise"] = "raise"
+    scenes: Iterable[SceneLike],
+    threads: Optional[int] = None,
+    errors: Literal["raise"] = "raise",
+    max_work: Optional[float] = None,
+    accuracy: bool = True,
 ) -> List[Trajectory]: ...
 @overload
 def run_many(
-    scenes: Iterable[SceneLike], threads: Optional[int] = None, *, errors: Literal["return"]
+    scenes: Iterable[SceneLike],
+    threads: Optional[int] = None,
+    *,
+    errors: Literal["return"],
+    max_work: Optional[float] = None,
+    accuracy: bool = True,
 ) -> List[Union[Trajectory, IntegrationError]]: ...
-def steady(eta: float, shear: float, v_star: float = 0.9) -> Dict[str, Any]:
+def steady(
+    eta: float, shear: float, v_star: float = 0.9, max_work: Optional[float] = None
+) -> Dict[str, Any]:
     """Steady-shear phase (TT/TB/SW) and TT fixed point: the `vesicle steady` document."""
 
 def geometry(v_star: float, alpha: Optional[float] = None) -> Dict[str, Any]:
@@ -101,18 +127,26 @@ def attractors(
     initial_thetas: int = 64,
     initial_alpha: Optional[float] = None,
     periods: int = 4000,
+    max_work: Optional[float] = None,
 ) -> Dict[str, Any]:
     """Attractors of the stroboscopic map and their basins: the `vesicle attractors` document."""
 
-def strobe_fixed_points(scene: SceneLike, seeds: int = 48) -> Dict[str, Any]:
+def strobe_fixed_points(
+    scene: SceneLike, seeds: int = 48, max_work: Optional[float] = None
+) -> Dict[str, Any]:
     """Fixed points of the stroboscopic map: the `vesicle strobe-fixed-points` document."""
 
 def rotation_number(
-    scene: SceneLike, transient_periods: int = 200, periods: int = 1000
+    scene: SceneLike,
+    transient_periods: int = 200,
+    periods: int = 1000,
+    max_work: Optional[float] = None,
 ) -> Dict[str, Any]:
     """Pi-rotations of theta per shear period: the `vesicle rotation-number` document."""
 
-def fold(eta: float, amplitude: float, precision: float = 1e-5) -> Dict[str, Any]:
+def fold(
+    eta: float, amplitude: float, precision: float = 1e-5, max_work: Optional[float] = None
+) -> Dict[str, Any]:
     """Where the second cycle stops being an attractor: the `vesicle fold` document."""
 
 def distribution(
@@ -121,6 +155,7 @@ def distribution(
     periods: int = 10,
     phase: float = 0.0,
     bins: int = 100,
+    max_work: Optional[float] = None,
 ) -> Dict[str, Any]:
     """Angular distribution of a noisy fixed-shape scene: the `vesicle distribution` document."""
 
