@@ -9,7 +9,7 @@ use vesicle_ks::analysis::ensemble::{self, EnsembleConfig, InitialDistribution};
 use vesicle_ks::analysis::fokker_planck::{evolve_converged, modes_for, FokkerPlanck, FpState};
 use vesicle_ks::error::SceneError;
 use vesicle_ks::integrate::rk4::Rk4;
-use vesicle_ks::integrate::sde::rng::CounterRng;
+use vesicle_ks::integrate::sde::rng::StreamRng;
 use vesicle_ks::integrate::sde::{AdditiveNoise, SdeMethod};
 use vesicle_ks::integrate::Integrator;
 use vesicle_ks::model::{FixedShape, PaperFitV09, ShearProtocol, Viscosities};
@@ -59,6 +59,40 @@ fn ensemble_is_bit_identical_across_thread_counts() {
         assert_eq!(x.to_bits(), y.to_bits());
     }
     assert_eq!(a.theta[1].len(), 3000);
+}
+
+/// Nor on the SIMD lanes: trajectory i runs in lane i mod 4 of an ensemble, and alone in
+/// lane 0 (ensemble::trajectory) with the same bits; an ensemble of 7 (last group padded)
+/// gives its trajectories the bits an ensemble of 12 gives them; and the paths really are
+/// different (distinct streams), for both methods and both initial distributions.
+#[test]
+fn ensemble_is_bit_identical_across_lanes_and_sizes() {
+    let p = AdditiveNoise {
+        model: jeffery(0.1),
+        diffusion: 0.05,
+    };
+    let stops = [1.25, 3.0];
+    for method in [SdeMethod::Heun, SdeMethod::EulerMaruyama] {
+        for initial in [
+            InitialDistribution::Uniform,
+            InitialDistribution::Point(0.2),
+        ] {
+            let mut cfg = config(12, 1e-2, initial);
+            cfg.method = method;
+            let big = ensemble::run(&p, &cfg, &stops, &|_| {}).unwrap();
+            cfg.trajectories = 7;
+            let small = ensemble::run(&p, &cfg, &stops, &|_| {}).unwrap();
+            assert_eq!(small.theta[1].len(), 7);
+            for i in 0..7 {
+                let alone = ensemble::trajectory(&p, &cfg, i, &stops).unwrap();
+                for s in 0..stops.len() {
+                    assert_eq!(big.theta[s][i].to_bits(), small.theta[s][i].to_bits());
+                    assert_eq!(alone[s].to_bits(), big.theta[s][i].to_bits(), "{i} {s}");
+                }
+            }
+            assert!(big.theta[1].windows(2).all(|w| w[0] != w[1]));
+        }
+    }
 }
 
 /// Histograms of 40000 stochastic-Heun paths (dt = 2e-3) against the Fokker–Planck density
@@ -205,7 +239,7 @@ fn weak_order_against_fokker_planck() {
             let per: Vec<(Vec<f64>, f64)> = (0..n_paths)
                 .into_par_iter()
                 .map(|i| {
-                    let mut rng = CounterRng::new(99, i);
+                    let mut rng = StreamRng::new(99, i);
                     let dw: Vec<f64> = (0..fine).map(|_| rng.normal() * h_ref.sqrt()).collect();
                     let mut out = [0.0];
                     let mut it = dw.iter();

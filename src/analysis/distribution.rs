@@ -178,7 +178,7 @@ pub fn from_fourier(state: &FpState, points: usize) -> Distribution {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::integrate::sde::rng::CounterRng;
+    use crate::integrate::sde::rng::StreamRng;
 
     #[test]
     fn uniform_widths() {
@@ -187,7 +187,7 @@ mod tests {
         assert!((d.width - UNIFORM_WIDTH).abs() < 1e-14, "{}", d.width);
         assert!(d.histogram.density.iter().all(|&p| (p - 1.0).abs() < 1e-14));
         // 1e6 uniform samples: width s.e. ~ sqrt((1/80 - 1/144)/N)/(2 s) = 1.3e-4; 5 s.e.
-        let mut rng = CounterRng::new(5, 0);
+        let mut rng = StreamRng::new(5, 0);
         let theta: Vec<f64> = (0..1_000_000)
             .map(|_| PI * (rng.uniform() - 0.5) * 6.0)
             .collect();
@@ -226,7 +226,7 @@ mod tests {
             d.theta_max_over_pi
         );
         assert!((d.width - 0.05).abs() < 1e-10, "{}", d.width);
-        let mut rng = CounterRng::new(9, 1);
+        let mut rng = StreamRng::new(9, 1);
         let theta: Vec<f64> = (0..400_000).map(|_| mu + sigma * rng.normal()).collect();
         let s = from_samples(&theta, 100);
         assert!(

@@ -42,7 +42,7 @@ pub struct NoiseSpec {
     pub peclet: f64,
     /// Ensemble size.
     pub trajectories: usize,
-    /// Seed of the counter-based streams.
+    /// Seed of the per-trajectory ChaCha8 streams (trajectory `i` reads stream `i`).
     pub seed: u64,
     /// Initial distribution.
     #[serde(default)]

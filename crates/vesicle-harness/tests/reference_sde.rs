@@ -3,7 +3,7 @@
 //!
 //! For the fixed-shape models, `d theta = v(theta, t) dt + sqrt(2 D) dW` with
 //! `v = gamma(t)/2 (-1 + B cos 2 theta)`, `gamma(t) = gamma_0 sin(2 pi f t)`, the Brownian
-//! increments `dW_k = sqrt(dt) Z_k` are drawn here from [`CounterRng`], integrated with our
+//! increments `dW_k = sqrt(dt) Z_k` are drawn here from [`StreamRng`], integrated with our
 //! Euler–Maruyama and stochastic Heun through [`SdeMethod::integrate_path`], and the same
 //! increments are integrated by diffrax's `Euler` and `Heun`
 //! (`reference/python/vesicle_ref/sde.py`, drift from the Python reference models).
@@ -14,7 +14,7 @@ use std::process::Command;
 use std::time::Instant;
 use vesicle_harness::reference::sde::{solve_sde_path, SdePath};
 use vesicle_harness::reference::ReferenceError;
-use vesicle_ks::integrate::sde::rng::CounterRng;
+use vesicle_ks::integrate::sde::rng::StreamRng;
 use vesicle_ks::integrate::sde::{AdditiveNoise, SdeMethod};
 use vesicle_ks::model::FixedShape;
 use vesicle_ks::scene::{Scene, SceneFile, SceneModel};
@@ -130,7 +130,7 @@ fn sde_paths_match_diffrax_on_the_same_increments() {
             stream += 1;
             let diffusion = 1.0 / chi;
             let problem = AdditiveNoise { model, diffusion };
-            let mut rng = CounterRng::new(SEED, stream);
+            let mut rng = StreamRng::new(SEED, stream);
             let dws: Vec<f64> = (0..n).map(|_| rng.normal() * DT.sqrt()).collect();
             let mut ours = Vec::new();
             let mut theirs = Vec::new();

@@ -7,7 +7,7 @@
 //! vanishes when sigma is constant); weak order 1 (Kloeden & Platen, *Numerical Solution of
 //! Stochastic Differential Equations*, Springer 1992, Secs. 10.2 and 14.1).
 
-use super::{ScalarSde, SdeIntegrator, SdeMethodInfo};
+use super::{Lane, SdeIntegrator, SdeMethodInfo, StageTime};
 
 /// Registry entry.
 pub const INFO: SdeMethodInfo = SdeMethodInfo {
@@ -32,7 +32,7 @@ impl SdeIntegrator for EulerMaruyama {
         INFO.weak_order
     }
     #[inline(always)]
-    fn step<P: ScalarSde>(&self, problem: &P, t: f64, h: f64, x: f64, dw: f64) -> f64 {
-        x + h * problem.drift(t, x) + problem.sigma() * dw
+    fn step<X: Lane>(&self, h: f64, x: X, noise: X, mut drift: impl FnMut(StageTime, X) -> X) -> X {
+        x + X::from(h) * drift(StageTime::Start, x) + noise
     }
 }

@@ -10,7 +10,7 @@
 //! error keeps the term `v' sigma (int_0^h W ds - h dW/2)`, of variance O(h^3)) and the weak
 //! order is 2 (Kloeden & Platen 1992, Sec. 15.1; Honeycutt 1992).
 
-use super::{ScalarSde, SdeIntegrator, SdeMethodInfo};
+use super::{Lane, SdeIntegrator, SdeMethodInfo, StageTime};
 
 /// Registry entry.
 pub const INFO: SdeMethodInfo = SdeMethodInfo {
@@ -35,10 +35,9 @@ impl SdeIntegrator for Heun {
         INFO.weak_order
     }
     #[inline(always)]
-    fn step<P: ScalarSde>(&self, problem: &P, t: f64, h: f64, x: f64, dw: f64) -> f64 {
-        let noise = problem.sigma() * dw;
-        let v0 = problem.drift(t, x);
-        let predictor = x + h * v0 + noise;
-        x + 0.5 * h * (v0 + problem.drift(t + h, predictor)) + noise
+    fn step<X: Lane>(&self, h: f64, x: X, noise: X, mut drift: impl FnMut(StageTime, X) -> X) -> X {
+        let v0 = drift(StageTime::Start, x);
+        let predictor = x + X::from(h) * v0 + noise;
+        x + X::from(0.5 * h) * (v0 + drift(StageTime::End, predictor)) + noise
     }
 }

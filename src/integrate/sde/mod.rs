@@ -8,10 +8,13 @@
 //! is additive and scalar, so Ito and Stratonovich readings coincide.
 //!
 //! The SDE integrators have their own trait, [`SdeIntegrator`]: a method only takes one
-//! step from `(t, x)` with a given Brownian increment `dW`; the driver [`integrate_path`]
-//! lays the fixed grid (landing exactly on every stop time, as [`crate::integrate::rk4`]
-//! does) and draws the increments from any source, so the same Brownian path can be handed
-//! to several methods or step sizes (strong-order tests).
+//! step from `x` with a given noise increment `sigma dW` and the drift at its stage times;
+//! the driver [`integrate_path`] lays the fixed grid (landing exactly on every stop time, as
+//! [`crate::integrate::rk4`] does) and draws the increments from any source, so the same
+//! Brownian path can be handed to several methods or step sizes (strong-order tests). The
+//! step is generic over the value it advances ([`Lane`]): one path (`f64`), or four paths of
+//! an ensemble at once ([`lanes::Lanes`], driven by [`lanes::integrate_lanes`] with one
+//! random stream per path from [`rng::StreamRng`]).
 //!
 //! | name | file | strong order | weak order |
 //! |---|---|---|---|
@@ -20,11 +23,14 @@
 
 pub mod euler_maruyama;
 pub mod heun;
+pub mod lanes;
 pub mod rng;
 
 use crate::error::IntegrateError;
-use crate::model::VectorField;
+use crate::model::{FixedShape, ShearProtocol, VectorField};
+use lanes::Lanes;
 use serde::{Deserialize, Serialize};
+use std::ops::{Add, Mul};
 
 /// A scalar SDE `dx = v(t, x) dt + sigma dW` with constant (additive) `sigma`.
 pub trait ScalarSde: Sync {
@@ -55,6 +61,44 @@ impl<M: VectorField<1>> ScalarSde for AdditiveNoise<M> {
     }
 }
 
+/// A drift linear in the shear rate, `v(t, theta) = gamma(t) w(theta)`: every fixed-shape
+/// body in Stokes flow (the velocity field is linear in the applied shear; for Jeffery and
+/// the rigid KS vesicle `w = (B cos 2 theta - 1)/2`, Eq. 3). The ensembles' lane kernel
+/// ([`lanes::integrate_lanes`]) evaluates `gamma` once per step for all lanes.
+pub trait ShearDrivenSde: ScalarSde {
+    /// The shear protocol `gamma(t)`.
+    fn shear(&self) -> ShearProtocol;
+    /// `w(theta) = v(t, theta)/gamma(t)`, lane-wise.
+    fn drift_per_shear(&self, theta: Lanes) -> Lanes;
+}
+
+impl ShearDrivenSde for AdditiveNoise<FixedShape> {
+    #[inline(always)]
+    fn shear(&self) -> ShearProtocol {
+        self.model.shear
+    }
+    #[inline(always)]
+    fn drift_per_shear(&self, theta: Lanes) -> Lanes {
+        Lanes::splat(0.5)
+            * (Lanes::splat(self.model.b) * lanes::cos(Lanes::splat(2.0) * theta)
+                - Lanes::splat(1.0))
+    }
+}
+
+/// A value an SDE step advances: one path (`f64`) or a group of lanes ([`Lanes`]), with the
+/// lane-wise `+`, `*` and constants a step formula needs.
+pub trait Lane: Copy + Add<Output = Self> + Mul<Output = Self> + From<f64> {}
+impl<X: Copy + Add<Output = X> + Mul<Output = X> + From<f64>> Lane for X {}
+
+/// The time at which a stage of a step evaluates the drift.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StageTime {
+    /// The start of the step, `t_n`.
+    Start,
+    /// Its end, `t_n + h`.
+    End,
+}
+
 /// One-step SDE method for additive scalar noise.
 pub trait SdeIntegrator: Sync {
     /// Registry name.
@@ -63,8 +107,9 @@ pub trait SdeIntegrator: Sync {
     fn strong_order(&self) -> f64;
     /// Weak order of convergence for smooth observables.
     fn weak_order(&self) -> f64;
-    /// One step of length `h` from `(t, x)` with Brownian increment `dw ~ N(0, h)`.
-    fn step<P: ScalarSde>(&self, problem: &P, t: f64, h: f64, x: f64, dw: f64) -> f64;
+    /// One step of length `h` from `x`, with the noise increment `noise = sigma dW`
+    /// (`dW ~ N(0, h)`) and `drift(stage, y)` the drift at the stage's time.
+    fn step<X: Lane>(&self, h: f64, x: X, noise: X, drift: impl FnMut(StageTime, X) -> X) -> X;
 }
 
 /// A configured SDE method, selected by name (see [`SDE_METHODS`]).
@@ -118,6 +163,35 @@ impl SdeMethod {
             Self::Heun => integrate_path(&heun::Heun, problem, t0, x0, stops, dt, out, dw),
         }
     }
+    /// Integrates one lane group with this method (static dispatch; see
+    /// [`lanes::integrate_lanes`]).
+    #[allow(clippy::too_many_arguments)] // the free function's arguments plus `self`
+    pub fn integrate_lanes<P: ShearDrivenSde>(
+        self,
+        problem: &P,
+        t0: f64,
+        x0: Lanes,
+        stops: &[f64],
+        dt: f64,
+        out: &mut [Lanes],
+        rngs: &mut [rng::StreamRng; lanes::LANES],
+    ) -> Result<lanes::LaneOutcome, IntegrateError> {
+        match self {
+            Self::EulerMaruyama => lanes::integrate_lanes(
+                &euler_maruyama::EulerMaruyama,
+                problem,
+                t0,
+                x0,
+                stops,
+                dt,
+                out,
+                rngs,
+            ),
+            Self::Heun => {
+                lanes::integrate_lanes(&heun::Heun, problem, t0, x0, stops, dt, out, rngs)
+            }
+        }
+    }
 }
 
 /// One registry entry of an SDE method.
@@ -150,6 +224,31 @@ pub fn steps_for(gap: f64, dt: f64) -> u64 {
     (n as u64).max(1)
 }
 
+/// Checks the arguments of a fixed-grid driver: `dt` positive and finite, one output slot
+/// per stop, stops increasing from `t0`.
+pub(crate) fn check_grid(
+    t0: f64,
+    stops: &[f64],
+    dt: f64,
+    slots: usize,
+) -> Result<(), IntegrateError> {
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(IntegrateError::InvalidSetting {
+            field: "dt",
+            value: dt.to_string(),
+            allowed: "0 < dt, finite",
+        });
+    }
+    if slots != stops.len() {
+        return Err(IntegrateError::InvalidSetting {
+            field: "out",
+            value: slots.to_string(),
+            allowed: "one slot per stop time",
+        });
+    }
+    crate::integrate::check_stops(t0, stops)
+}
+
 /// Integrates one path from `(t0, x0)` and writes the state at each stop time into `out`
 /// (`out.len() == stops.len()`); returns the number of steps.
 ///
@@ -168,29 +267,19 @@ pub fn integrate_path<I: SdeIntegrator, P: ScalarSde, W: FnMut(f64) -> f64>(
     out: &mut [f64],
     mut dw: W,
 ) -> Result<u64, IntegrateError> {
-    if !(dt.is_finite() && dt > 0.0) {
-        return Err(IntegrateError::InvalidSetting {
-            field: "dt",
-            value: dt.to_string(),
-            allowed: "0 < dt, finite",
-        });
-    }
-    if out.len() != stops.len() {
-        return Err(IntegrateError::InvalidSetting {
-            field: "out",
-            value: out.len().to_string(),
-            allowed: "one slot per stop time",
-        });
-    }
-    crate::integrate::check_stops(t0, stops)?;
+    check_grid(t0, stops, dt, out.len())?;
     let (mut a, mut x, mut steps) = (t0, x0, 0u64);
+    let sigma = problem.sigma();
     for (slot, &b) in out.iter_mut().zip(stops) {
         if b > a {
             let n = steps_for(b - a, dt);
             let h = (b - a) / n as f64;
             for k in 0..n {
                 let t = if k == 0 { a } else { a + k as f64 * h };
-                x = method.step(problem, t, h, x, dw(h));
+                x = method.step(h, x, sigma * dw(h), |stage, y| match stage {
+                    StageTime::Start => problem.drift(t, y),
+                    StageTime::End => problem.drift(t + h, y),
+                });
             }
             steps += n;
             if !x.is_finite() {

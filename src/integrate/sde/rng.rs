@@ -1,84 +1,66 @@
-//! A small counter-based random generator: every variate is a keyed hash of
-//! `(seed, stream, counter)`, so trajectory `i` of an ensemble draws the same numbers
-//! whatever thread runs it and in whatever order (results are bit-identical for any
-//! rayon thread count).
+//! The random numbers of the SDE ensembles: one independent ChaCha8 stream per trajectory.
 //!
-//! ```text
-//! k1 = mix64(seed + G),  k2 = mix64(stream ^ mix64(seed ^ S))
-//! u64_n = mix64( mix64(k1 + n G) ^ k2 )
-//! ```
-//! `mix64` is the SplitMix64 finaliser (Steele, Lea & Flood, "Fast splittable pseudorandom
-//! number generators", OOPSLA 2014; Stafford's "Mix13" constants), `G = 0x9E3779B97F4A7C15`
-//! the golden-ratio increment. The inner `mix64(k1 + n G)` is SplitMix64's own output
-//! sequence; the outer keyed round makes two streams that share an inner value still
-//! differ. Uniforms take the top 53 bits; normal variates come from the Box–Muller
-//! transform (Box & Muller, Ann. Math. Stat. 29, 610 (1958)), using both members of a pair.
+//! Trajectory `i` of an ensemble with seed `s` draws from the ChaCha8 keystream (D. J.
+//! Bernstein, "ChaCha, a variant of Salsa20", 2008, with 8 rounds) whose 256-bit key is
+//! expanded from `s` by `rand_core`'s documented `SeedableRng::seed_from_u64` (PCG32 output)
+//! and whose 64-bit stream id (nonce) is `i`, read from word position 0
+//! ([`chacha20::ChaCha8Rng`] of RustCrypto, `set_stream(i)`): 2^64 streams per seed, each
+//! 2^68 words long, so different trajectories never share or overlap output, and what
+//! trajectory `i` draws does not depend on which thread or SIMD lane runs it, nor on the
+//! other trajectories (ensembles are bit-identical for any thread count).
+//!
+//! A path draws, in order: its initial angle (when uniform) and then one increment per
+//! step. Standard normal variates come from `rand_distr::StandardNormal`, the ZIGNOR
+//! variant of the ziggurat method (J. A. Doornik, "An improved ziggurat method to generate
+//! normal random samples", 2005), one 64-bit word per variate in ~99% of the cases; uniforms
+//! from `rand_distr::StandardUniform` (53 random bits, `[0, 1)`).
 
-use std::f64::consts::PI;
+use chacha20::rand_core::SeedableRng;
+use chacha20::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal, StandardUniform};
 
-const GOLDEN: u64 = 0x9E37_79B9_7F4A_7C15;
-const STREAM_SALT: u64 = 0xD1B5_4A32_D192_ED03;
-
-/// The SplitMix64 finaliser, a bijection of `u64` with full avalanche.
-#[inline(always)]
-pub fn mix64(mut z: u64) -> u64 {
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
+/// The random stream of one trajectory (module docs).
+#[derive(Debug)]
+pub struct StreamRng {
+    rng: ChaCha8Rng,
 }
 
-/// Counter-based generator for one stream (one trajectory) of one seed.
-#[derive(Debug, Clone)]
-pub struct CounterRng {
-    k1: u64,
-    k2: u64,
-    counter: u64,
-    spare: Option<f64>,
-}
-
-impl CounterRng {
-    /// The stream `stream` (e.g. the trajectory index) of `seed`, positioned at counter 0.
+impl StreamRng {
+    /// Stream `stream` (the trajectory index) of `seed`, at word position 0.
     pub fn new(seed: u64, stream: u64) -> Self {
-        Self {
-            k1: mix64(seed.wrapping_add(GOLDEN)),
-            k2: mix64(stream ^ mix64(seed ^ STREAM_SALT)),
-            counter: 0,
-            spare: None,
-        }
+        Self::from_key(ChaCha8Rng::seed_from_u64(seed).get_seed(), stream)
     }
 
-    /// The `n`-th 64-bit output of this stream (does not move the counter).
-    #[inline(always)]
-    pub fn at(&self, n: u64) -> u64 {
-        mix64(mix64(self.k1.wrapping_add(n.wrapping_mul(GOLDEN))) ^ self.k2)
+    /// Stream `stream` of the 256-bit ChaCha key `key`, at word position 0.
+    fn from_key(key: [u8; 32], stream: u64) -> Self {
+        let mut rng = ChaCha8Rng::from_seed(key);
+        rng.set_stream(stream);
+        rng.set_word_pos(0);
+        Self { rng }
     }
 
-    /// Next 64-bit output.
+    /// The next 64-bit word of the stream.
     #[inline(always)]
     pub fn next_u64(&mut self) -> u64 {
-        let x = self.at(self.counter);
-        self.counter = self.counter.wrapping_add(1);
-        x
+        use chacha20::rand_core::Rng;
+        self.rng.next_u64()
     }
 
-    /// Uniform in the open-closed interval `(0, 1]` (53 random bits).
+    /// Position in the stream, in 32-bit words (two per [`Self::next_u64`]).
+    pub fn word_pos(&self) -> u128 {
+        self.rng.get_word_pos()
+    }
+
+    /// Uniform in `[0, 1)` (53 random bits).
     #[inline(always)]
     pub fn uniform(&mut self) -> f64 {
-        ((self.next_u64() >> 11) + 1) as f64 * (1.0 / (1u64 << 53) as f64)
+        StandardUniform.sample(&mut self.rng)
     }
 
-    /// Standard normal variate (Box–Muller; the second member of each pair is kept).
+    /// Standard normal variate (ziggurat).
     #[inline(always)]
     pub fn normal(&mut self) -> f64 {
-        if let Some(z) = self.spare.take() {
-            return z;
-        }
-        let u1 = self.uniform();
-        let u2 = self.uniform();
-        let r = (-2.0 * u1.ln()).sqrt();
-        let (s, c) = (2.0 * PI * u2).sin_cos();
-        self.spare = Some(r * s);
-        r * c
+        StandardNormal.sample(&mut self.rng)
     }
 }
 
@@ -95,7 +77,7 @@ mod tests {
         let n = 4_000_000usize;
         let mut m = [0.0f64; 4];
         for stream in 0..40u64 {
-            let mut rng = CounterRng::new(7, stream);
+            let mut rng = StreamRng::new(7, stream);
             for _ in 0..n / 40 {
                 let z = rng.normal();
                 let z2 = z * z;
@@ -123,7 +105,7 @@ mod tests {
     #[test]
     fn uniform_mean_and_independence() {
         let n = 1_000_000usize;
-        let (mut a, mut b) = (CounterRng::new(3, 10), CounterRng::new(3, 11));
+        let (mut a, mut b) = (StreamRng::new(3, 10), StreamRng::new(3, 11));
         let (mut mean, mut cov_streams, mut cov_lag) = (0.0, 0.0, 0.0);
         let mut prev = a.uniform() - 0.5;
         for _ in 0..n {
@@ -150,13 +132,28 @@ mod tests {
         );
     }
 
+    /// Streams are reproducible, differ by stream and by seed, and are ChaCha8 itself: the
+    /// first 16 bytes of stream 0 of the all-zero key are the published ChaCha8 keystream
+    /// (Strombergson, "Test vectors for the stream cipher ChaCha", IETF draft, 2013, TC1 with
+    /// 8 rounds and a 256-bit key: `3e00ef2f895f40d6 7f5bb8e81f09a5a1`), read as
+    /// little-endian words; a change of generator or of its word order fails here.
     #[test]
-    fn streams_are_reproducible_and_distinct() {
-        let x: Vec<u64> = (0..5).map(|n| CounterRng::new(1, 2).at(n)).collect();
-        let mut r = CounterRng::new(1, 2);
-        let y: Vec<u64> = (0..5).map(|_| r.next_u64()).collect();
-        assert_eq!(x, y);
-        assert_ne!(CounterRng::new(1, 2).at(0), CounterRng::new(1, 3).at(0));
-        assert_ne!(CounterRng::new(1, 2).at(0), CounterRng::new(2, 2).at(0));
+    fn streams_are_reproducible_distinct_and_chacha8() {
+        let take = |seed, stream| {
+            let mut r = StreamRng::new(seed, stream);
+            (0..5).map(|_| r.next_u64()).collect::<Vec<_>>()
+        };
+        assert_eq!(take(1, 2), take(1, 2));
+        assert_ne!(take(1, 2), take(1, 3));
+        assert_ne!(take(1, 2), take(2, 2));
+        let mut r = StreamRng::from_key([0; 32], 0);
+        let expected = [
+            [0x3e, 0x00, 0xef, 0x2f, 0x89, 0x5f, 0x40, 0xd6],
+            [0x7f, 0x5b, 0xb8, 0xe8, 0x1f, 0x09, 0xa5, 0xa1],
+        ];
+        for bytes in expected {
+            assert_eq!(r.next_u64(), u64::from_le_bytes(bytes));
+        }
+        assert_eq!(r.word_pos(), 4);
     }
 }

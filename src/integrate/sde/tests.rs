@@ -1,6 +1,6 @@
 //! Tests shared by every SDE method: adding a method to [`ALL`] runs them on it.
 
-use super::rng::CounterRng;
+use super::rng::StreamRng;
 use super::*;
 use crate::integrate::rk4::Rk4;
 use crate::integrate::Integrator;
@@ -46,7 +46,7 @@ fn strong_order_on_same_brownian_path() {
     for &m in ALL {
         let mut sq = vec![0.0; levels.len()];
         for path in 0..200u64 {
-            let mut rng = CounterRng::new(11, path);
+            let mut rng = StreamRng::new(11, path);
             let dw_fine: Vec<f64> = (0..fine).map(|_| rng.normal() * h_ref.sqrt()).collect();
             let mut reference = [0.0];
             let mut it = dw_fine.iter();

@@ -10,7 +10,7 @@
 //!   trajectories a 3-digit width needs (standard error <= 2.5e-4, a quarter of the last
 //!   digit) and their time are extrapolated from the measured standard error (~ 1/sqrt(N))
 //!   and the measured 2-thread throughput. The widths on 1 and 2 threads must be identical
-//!   (the streams are counter-based per trajectory); the report says whether they are.
+//!   (one ChaCha8 stream per trajectory); the report says whether they are.
 //!
 //! Times are wall-clock minima of one run each (no repeats: the ensemble takes seconds); the
 //! ratio is what the report is about. Nothing here asserts a time.

@@ -9,7 +9,7 @@
 //! ```
 //! Why: the SDE methods are our own (diffsol has none), so the only independent check of
 //! their recursion is another library fed the same noise. The caller draws the increments
-//! `dW_k ~ N(0, dt)` (e.g. from [`vesicle_ks::integrate::sde::rng::CounterRng`]), integrates them
+//! `dW_k ~ N(0, dt)` (e.g. from [`vesicle_ks::integrate::sde::rng::StreamRng`]), integrates them
 //! with [`vesicle_ks::integrate::sde::integrate_path`], and passes the same slice here; diffrax
 //! integrates `MultiTerm(ODETerm(v), ControlTerm(sqrt(2 D), W))` with `Euler`
 //! (= Euler–Maruyama) or `Heun` (= stochastic Heun, the same finite recursion as ours for
