@@ -61,10 +61,11 @@ fn ensemble_is_bit_identical_across_thread_counts() {
     assert_eq!(a.theta[1].len(), 3000);
 }
 
-/// Nor on the SIMD lanes: trajectory i runs in lane i mod 4 of an ensemble, and alone in
-/// lane 0 (ensemble::trajectory) with the same bits; an ensemble of 7 (last group padded)
-/// gives its trajectories the bits an ensemble of 12 gives them; and the paths really are
-/// different (distinct streams), for both methods and both initial distributions.
+/// Nor on the SIMD lanes: trajectory i runs in lane i mod LANES (8) of an ensemble, and
+/// alone in lane 0 (ensemble::trajectory) with the same bits; an ensemble of 11 (second
+/// group padded) gives its trajectories the bits an ensemble of 16 gives them; and the
+/// paths really are different (distinct streams), for both methods and both initial
+/// distributions.
 #[test]
 fn ensemble_is_bit_identical_across_lanes_and_sizes() {
     let p = AdditiveNoise {
@@ -77,13 +78,13 @@ fn ensemble_is_bit_identical_across_lanes_and_sizes() {
             InitialDistribution::Uniform,
             InitialDistribution::Point(0.2),
         ] {
-            let mut cfg = config(12, 1e-2, initial);
+            let mut cfg = config(16, 1e-2, initial);
             cfg.method = method;
             let big = ensemble::run(&p, &cfg, &stops, &|_| {}).unwrap();
-            cfg.trajectories = 7;
+            cfg.trajectories = 11;
             let small = ensemble::run(&p, &cfg, &stops, &|_| {}).unwrap();
-            assert_eq!(small.theta[1].len(), 7);
-            for i in 0..7 {
+            assert_eq!(small.theta[1].len(), 11);
+            for i in 0..11 {
                 let alone = ensemble::trajectory(&p, &cfg, i, &stops).unwrap();
                 for s in 0..stops.len() {
                     assert_eq!(big.theta[s][i].to_bits(), small.theta[s][i].to_bits());

@@ -1,8 +1,8 @@
 //! Ensembles of noisy fixed-shape trajectories (paper Sec. VII): N independent solutions of
-//! `d theta = v dt + sqrt(2 D) dW`, four per SIMD lane group
+//! `d theta = v dt + sqrt(2 D) dW`, [`LANES`] per SIMD lane group
 //! ([`crate::integrate::sde::lanes`]), the groups in parallel with rayon. Trajectory `i`
 //! draws its initial angle and Brownian increments from its own ChaCha8 stream,
-//! [`StreamRng::new(seed, i)`](StreamRng), runs in lane `i mod 4` of group `i / 4`, and
+//! [`StreamRng::new(seed, i)`](StreamRng), runs in lane `i mod LANES` of group `i / LANES`, and
 //! writes into its own slot; no lane reads another, so the result is bit-identical for any
 //! number of threads, any scheduling and any lane position ([`trajectory`] runs one path
 //! alone and gives the same bits).

@@ -1,14 +1,16 @@
-//! Four SDE paths per step: the lane kernel of the ensembles.
+//! Eight SDE paths per step: the lane kernel of the ensembles.
 //!
 //! Every path of an ensemble takes the same fixed steps (same grid, same stop times), so
 //! [`LANES`] of them advance together: one step of the method ([`SdeIntegrator::step`],
 //! the same generic formula a single path runs) on a [`Lanes`] value, each lane with its own
 //! random stream ([`StreamRng`]). For a drift linear in the shear rate,
 //! `v(t, theta) = gamma(t) w(theta)` ([`ShearDrivenSde`]), the shear rate is evaluated once
-//! per step for all lanes (four step times at a time), and `w` lane-wise with [`cos`], a
-//! polynomial the compiler vectorises (libm's `cos` is one call per value). A lane's
-//! arithmetic never reads another lane, so a path gives the same bits in any lane, with any
-//! neighbours, on any thread.
+//! per step for all lanes ([`LANES`] step times at a time), and `w` lane-wise with [`cos`],
+//! a polynomial the compiler vectorises (libm's `cos` is one call per value); eight lanes
+//! give the out-of-order core independent chains to overlap. On x86-64 CPUs with AVX2 the
+//! kernel is compiled a second time with AVX2 enabled and chosen at run time (same bits). A
+//! lane's arithmetic never reads another lane, so a path gives the same bits in any lane,
+//! with any neighbours, on any thread.
 
 use super::rng::StreamRng;
 use super::{steps_for, SdeIntegrator, ShearDrivenSde, StageTime};
@@ -18,7 +20,7 @@ use std::f64::consts::PI;
 use std::ops::{Add, Mul, Sub};
 
 /// Paths per lane group.
-pub const LANES: usize = 4;
+pub const LANES: usize = 8;
 
 /// One `f64` per path of a lane group; arithmetic is lane-wise IEEE (no fused operations),
 /// so each lane computes exactly what the same expression on one `f64` computes.
@@ -187,6 +189,46 @@ pub fn integrate_lanes<I: SdeIntegrator, P: ShearDrivenSde>(
     rngs: &mut [StreamRng; LANES],
 ) -> Result<LaneOutcome, IntegrateError> {
     super::check_grid(t0, stops, dt, out.len())?;
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just above), the only requirement of `advance_avx2`.
+        return Ok(unsafe { advance_avx2(method, problem, t0, x0, stops, dt, out, rngs) });
+    }
+    Ok(advance(method, problem, t0, x0, stops, dt, out, rngs))
+}
+
+/// [`advance`] compiled with AVX2 enabled, so the lane loops use 4-wide registers. Without
+/// FMA (not enabled: Rust never contracts `a * b + c` by itself) every operation is the same
+/// IEEE operation as in the baseline build, so the bits are those of [`advance`] (tested).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+unsafe fn advance_avx2<I: SdeIntegrator, P: ShearDrivenSde>(
+    method: &I,
+    problem: &P,
+    t0: f64,
+    x0: Lanes,
+    stops: &[f64],
+    dt: f64,
+    out: &mut [Lanes],
+    rngs: &mut [StreamRng; LANES],
+) -> LaneOutcome {
+    advance(method, problem, t0, x0, stops, dt, out, rngs)
+}
+
+/// The body of [`integrate_lanes`], on checked arguments.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn advance<I: SdeIntegrator, P: ShearDrivenSde>(
+    method: &I,
+    problem: &P,
+    t0: f64,
+    x0: Lanes,
+    stops: &[f64],
+    dt: f64,
+    out: &mut [Lanes],
+    rngs: &mut [StreamRng; LANES],
+) -> LaneOutcome {
     let shear = problem.shear();
     let sigma = problem.sigma();
     let mut failed: [Option<IntegrateError>; LANES] = Default::default();
@@ -238,12 +280,37 @@ pub fn integrate_lanes<I: SdeIntegrator, P: ShearDrivenSde>(
         }
         *slot = x;
     }
-    Ok(LaneOutcome { steps, failed })
+    LaneOutcome { steps, failed }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::integrate::sde::{heun::Heun, AdditiveNoise};
+    use crate::model::{FixedShape, PaperFitV09};
+
+    /// The run-time chosen kernel (AVX2 where the CPU has it) and the baseline build of the
+    /// same body give the same bits, over 2000 steps of noisy Jeffery paths in every lane.
+    #[test]
+    fn dispatched_kernel_matches_the_baseline() {
+        let p = AdditiveNoise {
+            model: FixedShape::jeffery(&PaperFitV09, ShearProtocol::oscillatory(1.0, 0.1)),
+            diffusion: 0.05,
+        };
+        let x0 = Lanes(std::array::from_fn(|l| 0.1 * l as f64 - 0.3));
+        let stops = [3.0, 10.0];
+        let run = |dispatch: bool| {
+            let mut rngs = std::array::from_fn(|l| StreamRng::new(4, l as u64));
+            let mut out = [Lanes::splat(0.0); 2];
+            if dispatch {
+                integrate_lanes(&Heun, &p, 0.0, x0, &stops, 5e-3, &mut out, &mut rngs).unwrap();
+            } else {
+                advance(&Heun, &p, 0.0, x0, &stops, 5e-3, &mut out, &mut rngs);
+            }
+            out.map(|v| v.0.map(f64::to_bits))
+        };
+        assert_eq!(run(true), run(false));
+    }
 
     /// The lane sine and cosine against libm on 2e5 points in [-200, 200] (the angles and
     /// shear phases of the ensembles) and on a few far ones: Cephes states a peak relative
@@ -252,9 +319,10 @@ mod tests {
     #[test]
     fn sin_cos_matches_libm() {
         let mut worst: f64 = 0.0;
-        let mut check = |x: [f64; LANES]| {
-            let (s, c) = sin_cos(Lanes(x));
-            for l in 0..LANES {
+        let pad = |x: [f64; 4]| Lanes(std::array::from_fn(|l| x[l % 4]));
+        let mut check = |x: [f64; 4]| {
+            let (s, c) = sin_cos(pad(x));
+            for l in 0..4 {
                 let (es, ec) = x[l].sin_cos();
                 worst = worst.max((s.0[l] - es).abs()).max((c.0[l] - ec).abs());
             }
@@ -266,10 +334,13 @@ mod tests {
         check([1e7 + 0.3, -3e7, 9.9e7, 12345.678]);
         assert!(worst <= 4.5e-16, "worst |error| {worst:e}");
         // quadrant signs at exact multiples and the fallback beyond the reduction range
-        let (s, c) = sin_cos(Lanes([0.0, PI / 2.0, PI, -PI / 2.0]));
-        assert_eq!(s.0.map(f64::signum), [1.0, 1.0, 1.0, -1.0]);
+        let (s, c) = sin_cos(pad([0.0, PI / 2.0, PI, -PI / 2.0]));
+        assert_eq!(
+            s.0[..4].iter().map(|v| v.signum()).collect::<Vec<_>>(),
+            [1.0, 1.0, 1.0, -1.0]
+        );
         assert!((c.0[2] + 1.0).abs() < 1e-15 && (s.0[1] - 1.0).abs() < 1e-15);
-        let (s, c) = sin_cos(Lanes([1e12, f64::NAN, f64::INFINITY, -1e9]));
+        let (s, c) = sin_cos(pad([1e12, f64::NAN, f64::INFINITY, -1e9]));
         assert_eq!(s.0[0], 1e12f64.sin());
         assert_eq!(c.0[3], (-1e9f64).cos());
         assert!(s.0[1].is_nan() && c.0[2].is_nan());
