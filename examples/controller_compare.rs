@@ -16,10 +16,10 @@ fn max_err(a: &Trajectory, r: &Trajectory) -> f64 {
             .map(|(p, q)| (p - q).abs())
             .fold(0.0, f64::max)
     };
-    dev(&a.alpha, &r.alpha)
-        .max(dev(&a.theta, &r.theta))
-        .max(dev(&a.strobe.alpha, &r.strobe.alpha))
-        .max(dev(&a.strobe.theta, &r.strobe.theta))
+    dev(a.samples.alpha(), r.samples.alpha())
+        .max(dev(a.samples.theta(), r.samples.theta()))
+        .max(dev(a.strobe.samples.alpha(), r.strobe.samples.alpha()))
+        .max(dev(a.strobe.samples.theta(), r.strobe.samples.theta()))
 }
 
 fn timed(scene: &Scene, method: &Method, repeats: usize) -> Trajectory {

@@ -172,6 +172,9 @@ pub enum Error {
     /// An analysis that cannot run on its input (no periodic shear, wrong dimension, ...).
     #[error(transparent)]
     Analysis(#[from] crate::analysis::error::AnalysisError),
+    /// Sample arrays of unequal lengths ([`crate::Samples::new`]).
+    #[error(transparent)]
+    Samples(#[from] crate::integrate::SamplesError),
 }
 
 /// `Result` with the umbrella [`enum@Error`].

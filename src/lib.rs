@@ -122,3 +122,4 @@ pub mod scene;
 pub mod settings;
 
 pub use error::{Error, Result};
+pub use integrate::Samples;

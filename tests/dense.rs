@@ -107,10 +107,10 @@ fn rk4_dense_equals_exact_landing_on_the_paper_grid() {
         vesicle_ks::scene::run_model_dense(&model, Y0, &m, &times, &shear, OutputMode::Dense, &[])
             .unwrap();
     for k in 0..times.len() {
-        assert!((exact.alpha[k] - dense.alpha[k]).abs() <= 1e-13);
-        assert!((exact.theta[k] - dense.theta[k]).abs() <= 1e-13);
+        assert!((exact.samples.alpha()[k] - dense.samples.alpha()[k]).abs() <= 1e-13);
+        assert!((exact.samples.theta()[k] - dense.samples.theta()[k]).abs() <= 1e-13);
     }
-    assert_eq!(exact.strobe.alpha, dense.strobe.alpha);
+    assert_eq!(exact.strobe.samples.alpha(), dense.strobe.samples.alpha());
 }
 
 /// With dense output the number of samples costs no steps: 201 and 200001 samples over
@@ -136,8 +136,8 @@ fn dense_samples_cost_no_steps() {
     let (few, many) = (run(201), run(200_001));
     assert_eq!(few.stats.steps, many.stats.steps);
     assert_eq!(few.stats.rhs_evals, many.stats.rhs_evals);
-    assert_eq!(many.t.len(), 200_001);
-    assert_eq!(few.strobe.alpha, many.strobe.alpha);
+    assert_eq!(many.samples.t().len(), 200_001);
+    assert_eq!(few.strobe.samples.alpha(), many.strobe.samples.alpha());
 }
 
 /// Exact landing's answer to "when is d alpha/dt = 0": bisection on the stop time, each trial

@@ -135,7 +135,7 @@ fn strobe_samples_are_exact_period_multiples() {
             "{}",
             method.name()
         );
-        for (n, t) in traj.strobe.n.iter().zip(&traj.strobe.t) {
+        for (n, t) in traj.strobe.n.iter().zip(traj.strobe.samples.t()) {
             assert_eq!(*t, *n as f64 / 0.1);
         }
     }
@@ -166,18 +166,24 @@ fn near_wall_start_stays_in_domain() {
     let run = |m: Method| run_model(&model, [0.35, 0.0], &m, &times, &shear).unwrap();
     let reference = run(Method::Rk4(Rk4::new(1e-4)));
     let max_dev = |a: &vesicle_ks::scene::Trajectory, b: &vesicle_ks::scene::Trajectory| {
-        a.alpha
+        a.samples
+            .alpha()
             .iter()
-            .zip(&b.alpha)
-            .chain(a.theta.iter().zip(&b.theta))
+            .zip(b.samples.alpha())
+            .chain(a.samples.theta().iter().zip(b.samples.theta()))
             .map(|(x, y)| (x - y).abs())
             .fold(0.0, f64::max)
     };
-    let theta_scale = reference.theta.iter().fold(1.0f64, |m, t| m.max(t.abs()));
+    let theta_scale = reference
+        .samples
+        .theta()
+        .iter()
+        .fold(1.0f64, |m, t| m.max(t.abs()));
     for method in methods() {
         let traj = run(method);
         assert!(
-            traj.alpha
+            traj.samples
+                .alpha()
                 .iter()
                 .all(|&a| a > 0.0 && a < PaperFitV09::ALPHA_MAX),
             "{}",

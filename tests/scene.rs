@@ -41,12 +41,12 @@ fn with_times_samples_exactly_there_and_keeps_the_spec() {
     );
     assert_eq!(s.times().len(), 11, "the original scene is unchanged");
     let traj = t.run().unwrap();
-    assert_eq!(traj.t, times);
+    assert_eq!(traj.samples.t(), times);
     // Both runs land on t = 3 but with different stop lists, so different steps: each has
     // a global error below (number of steps) x rtol |y|, with |y| <= 1 and well under 100
     // steps of DOP853 at rtol 1e-8 over 10 time units, so they agree to 1e-6.
     let full = s.run().unwrap();
-    assert!((traj.theta[2] - full.theta[3]).abs() < 1e-6);
+    assert!((traj.samples.theta()[2] - full.samples.theta()[3]).abs() < 1e-6);
 }
 
 #[test]
@@ -87,5 +87,5 @@ fn with_output_needs_a_dense_solution() {
     );
     let d = scene("dop853").with_output(OutputMode::Dense).unwrap();
     assert_eq!(d.output(), OutputMode::Dense);
-    assert_eq!(d.run().unwrap().t.len(), 11);
+    assert_eq!(d.run().unwrap().samples.t().len(), 11);
 }

@@ -24,8 +24,11 @@ fuzz_target!(|data: &[u8]| {
     }
     match scene.run() {
         Ok(traj) => {
-            for x in traj.t.iter().chain(&traj.alpha).chain(&traj.theta) {
-                assert!(x.is_finite(), "non-finite output for {text}");
+            for (t, alpha, theta) in traj.samples.iter() {
+                assert!(
+                    [t, alpha, theta].iter().all(|x| x.is_finite()),
+                    "non-finite output for {text}"
+                );
             }
         }
         Err(e) => assert!(!e.to_string().is_empty()),

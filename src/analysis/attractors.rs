@@ -502,20 +502,19 @@ fn describe<const N: usize, M: VectorField<N>, I: Integrator>(
     let (alpha_range, theta_range, class) = match map.dense(y0, rep.period, opts.samples_per_period)
     {
         Ok(d) => {
-            let theta: Vec<f64> = d.y.iter().map(|y| map.model.observe(y).1).collect();
-            let alpha: Vec<f64> = d.y.iter().map(|y| map.model.observe(y).0).collect();
+            let (theta, alpha) = (d.theta(), d.alpha());
             let mm = |v: &[f64]| {
                 v.iter()
                     .fold([f64::INFINITY, f64::NEG_INFINITY], |[l, h], &x| {
                         [l.min(x), h.max(x)]
                     })
             };
-            let tr = mm(&theta);
+            let tr = mm(theta);
             (
-                mm(&alpha),
+                mm(alpha),
                 [tr[0] / PI, tr[1] / PI],
                 classify_cycle(
-                    &theta,
+                    theta,
                     opts.samples_per_period,
                     rep.period,
                     rep.winding,

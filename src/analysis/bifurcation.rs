@@ -183,8 +183,8 @@ pub fn second_cycle_point<I: Integrator + Sync>(
             map.dense([p.state[0], p.state[1]], 1, spp)
                 .ok()
                 .is_some_and(|d| {
-                    let theta: Vec<f64> = d.y.iter().map(|s| s[1]).collect();
-                    classify_cycle(&theta, spp, 1, 0, &model.shear) == CycleClass::AroundMinusHalfPi
+                    classify_cycle(d.theta(), spp, 1, 0, &model.shear)
+                        == CycleClass::AroundMinusHalfPi
                 })
         })
 }

@@ -155,7 +155,7 @@ where
             .ok()?
             .iterated(self.iterate);
         let d = map.dense(y, 1, 4000).ok()?;
-        Some(d.y.iter().map(|s| s[0]).fold(f64::INFINITY, f64::min))
+        Some(d.alpha().iter().copied().fold(f64::INFINITY, f64::min))
     }
 }
 

@@ -300,8 +300,8 @@ pub fn measure<const N: usize, M: VectorField<N>, I: Integrator>(
                 Ok(d) => d,
                 Err(e) => return failed(&e),
             };
-            let alpha: Vec<f64> = d.y.iter().map(|y| map.model.observe(y).0).collect();
-            let theta: Vec<f64> = d.y.iter().map(|y| map.model.observe(y).1 / PI).collect();
+            let alpha = d.alpha().to_vec();
+            let theta: Vec<f64> = d.theta().iter().map(|th| th / PI).collect();
             let ex = Extrema {
                 alpha_max: extremum(&alpha, n_win, spp, 1.0),
                 alpha_min: extremum(&alpha, n_win, spp, -1.0),

@@ -35,7 +35,7 @@
 
 use super::error::AnalysisError;
 use crate::error::IntegrateError;
-use crate::integrate::Integrator;
+use crate::integrate::{Integrator, Samples};
 use crate::model::{DomainViolation, ShearProtocol, VectorField};
 use std::f64::consts::PI;
 
@@ -91,15 +91,6 @@ pub struct StroboscopicMap<'a, const N: usize, M: VectorField<N>, I: Integrator>
     pub shear: ShearProtocol,
     /// Index of theta in the state.
     pub theta_idx: usize,
-}
-
-/// The samples of a trajectory over whole periods, starting at `t = 0`.
-#[derive(Debug, Clone)]
-pub struct Dense<const N: usize> {
-    /// Times `k T / samples_per_period`.
-    pub t: Vec<f64>,
-    /// States.
-    pub y: Vec<[f64; N]>,
 }
 
 impl<'a, const N: usize, M: VectorField<N>, I: Integrator> StroboscopicMap<'a, N, M, I> {
@@ -174,25 +165,28 @@ impl<'a, const N: usize, M: VectorField<N>, I: Integrator> StroboscopicMap<'a, N
         Ok(sol.y[0])
     }
 
-    /// Samples over `periods` periods from `t = 0`, `samples_per_period` per period (plus
-    /// the start).
+    /// The trajectory from `y0` over `periods` periods from `t = 0`, observed
+    /// ([`VectorField::observe`]) at `samples_per_period` times per period (`t = k T /
+    /// samples_per_period`, landed on exactly) plus the start.
     pub fn dense(
         &self,
         y0: [f64; N],
         periods: usize,
         samples_per_period: usize,
-    ) -> Result<Dense<N>, IntegrateError> {
+    ) -> Result<Samples, IntegrateError> {
         let k = periods.max(1) * samples_per_period.max(1);
         let dt = self.period / samples_per_period.max(1) as f64;
         let stops: Vec<f64> = (1..=k).map(|i| i as f64 * dt).collect();
         let sol = self.method.integrate(self.model, 0.0, y0, &stops)?;
-        let mut t = Vec::with_capacity(k + 1);
-        let mut y = Vec::with_capacity(k + 1);
-        t.push(0.0);
-        y.push(y0);
-        t.extend(stops);
-        y.extend(sol.y);
-        Ok(Dense { t, y })
+        let mut out = Samples::with_capacity(k + 1);
+        for (t, y) in std::iter::once(0.0)
+            .zip([y0])
+            .chain(stops.into_iter().zip(sol.y))
+        {
+            let (alpha, theta) = self.model.observe(&y);
+            out.push(t, alpha, theta);
+        }
+        Ok(out)
     }
 
     /// `P^p(y0)` and its Jacobian `D P^p(y0)` from the variational equations (see the module

@@ -36,6 +36,7 @@ pub mod events;
 pub mod explicit;
 pub mod registry;
 pub mod rk4;
+pub mod samples;
 pub mod sde;
 pub mod verner7;
 pub mod verner9;
@@ -45,6 +46,7 @@ pub use controller::Controller;
 pub use dense::DenseSolution;
 pub use events::{Direction, Event, EventKind, EventRecord};
 pub use registry::{Ladder, Tolerances};
+pub use samples::{Samples, SamplesError};
 
 use crate::model::VectorField;
 use serde::{Deserialize, Serialize};

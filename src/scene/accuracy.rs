@@ -146,12 +146,14 @@ pub fn estimate(scene: &Scene, traj: &Trajectory) -> Accuracy {
 
 /// Fills the estimate and the warnings of `acc` from a run and its check run.
 fn compare(traj: &Trajectory, other: &Trajectory, factor: f64, acc: &mut Accuracy) {
-    if traj.t.len() != other.t.len() || traj.strobe.t.len() != other.strobe.t.len() {
+    if traj.samples.len() != other.samples.len()
+        || traj.strobe.samples.len() != other.strobe.samples.len()
+    {
         acc.warnings.push(format!(
             "the accuracy check ({}) ended with {} samples where the run has {}: a terminal event moved, the result cannot be trusted",
             acc.check,
-            other.t.len(),
-            traj.t.len()
+            other.samples.len(),
+            traj.samples.len()
         ));
     }
     let max_diff = |a: &[f64], b: &[f64]| {
@@ -161,11 +163,15 @@ fn compare(traj: &Trajectory, other: &Trajectory, factor: f64, acc: &mut Accurac
             .fold(0.0, f64::max)
     };
     let theta = factor
-        * max_diff(&traj.theta, &other.theta)
-            .max(max_diff(&traj.strobe.theta, &other.strobe.theta));
+        * max_diff(traj.samples.theta(), other.samples.theta()).max(max_diff(
+            traj.strobe.samples.theta(),
+            other.strobe.samples.theta(),
+        ));
     let alpha = factor
-        * max_diff(&traj.alpha, &other.alpha)
-            .max(max_diff(&traj.strobe.alpha, &other.strobe.alpha));
+        * max_diff(traj.samples.alpha(), other.samples.alpha()).max(max_diff(
+            traj.strobe.samples.alpha(),
+            other.strobe.samples.alpha(),
+        ));
     // Estimates to 3 significant digits (10533.043568620458 rad says no more than 1.05e4).
     let short = |x: f64| crate::error::short(format!("{x:.2e}").parse().unwrap_or(x));
     // A non-finite difference (overflowed check) is itself a reason to warn, never a NaN in
@@ -180,7 +186,12 @@ fn compare(traj: &Trajectory, other: &Trajectory, factor: f64, acc: &mut Accurac
             acc.check
         ));
     }
-    let alpha_scale = traj.alpha.iter().map(|a| a.abs()).fold(0.0, f64::max);
+    let alpha_scale = traj
+        .samples
+        .alpha()
+        .iter()
+        .map(|a| a.abs())
+        .fold(0.0, f64::max);
     if !alpha.is_finite() || alpha > ALPHA_WARNING * alpha_scale {
         acc.warnings.push(format!(
             "estimated global error of alpha = {} exceeds {} of its largest value {} ({}): the result may be wrong; use a smaller dt or a tighter rtol",

@@ -21,7 +21,7 @@ pub use noise::{InitialKind, NoiseSetup, NoiseSpec};
 pub use registry::{ModelInfo, ModelVisitor, ShapeKind, MODELS};
 
 use crate::error::{IntegrateError, SceneError};
-use crate::integrate::{Direction, Event, EventKind, Method, Solution, Stats};
+use crate::integrate::{Direction, Event, EventKind, Method, Samples, Solution, Stats};
 use crate::model::{
     Deformable, EllipsoidFamily, FixedShape, PaperFitV09, ShapeFunctions, ShearProtocol,
     VectorField, Viscosities,
@@ -248,25 +248,19 @@ pub struct Scene {
 /// Samples at `t = n/f`.
 #[derive(Debug, Clone, Default, Serialize)]
 pub struct Strobe {
-    /// Period index `n`.
+    /// Period index `n` of each sample.
     pub n: Vec<u64>,
-    /// `n / f`.
-    pub t: Vec<f64>,
-    /// alpha at `t`.
-    pub alpha: Vec<f64>,
-    /// theta at `t` (unwrapped, radians).
-    pub theta: Vec<f64>,
+    /// The samples at `t = n / f`.
+    #[serde(flatten)]
+    pub samples: Samples,
 }
 
 /// The result of running a scene.
 #[derive(Debug, Clone, Serialize)]
 pub struct Trajectory {
-    /// Output times.
-    pub t: Vec<f64>,
-    /// alpha at each output time (the fixed value for rigid/jeffery).
-    pub alpha: Vec<f64>,
-    /// theta at each output time (unwrapped, radians).
-    pub theta: Vec<f64>,
+    /// alpha and theta at each output time.
+    #[serde(flatten)]
+    pub samples: Samples,
     /// Stroboscopic samples at every whole period in `[0, end]`.
     pub strobe: Strobe,
     /// Events found (empty unless the scene asks for events).
@@ -739,28 +733,25 @@ pub fn run_model<const N: usize, M: VectorField<N>>(
     let stops = merge_stops(times, &strobe_times);
     let stop_times: Vec<f64> = stops.iter().map(|s| s.0).collect();
     let Solution { y, stats, .. } = method.integrate(model, 0.0, y0, &stop_times)?;
-    let mut traj = Trajectory {
-        t: times.to_vec(),
-        alpha: vec![0.0; times.len()],
-        theta: vec![0.0; times.len()],
-        strobe: Strobe::default(),
-        events: Vec::new(),
-        stats,
-    };
+    let (mut alphas, mut thetas) = (vec![0.0; times.len()], vec![0.0; times.len()]);
+    let mut strobe = Strobe::default();
     for (state, &(t, si, sj)) in y.iter().zip(&stops) {
         let (alpha, theta) = model.observe(state);
         if let Some(si) = si {
-            traj.alpha[si] = alpha;
-            traj.theta[si] = theta;
+            alphas[si] = alpha;
+            thetas[si] = theta;
         }
         if let Some(sj) = sj {
-            traj.strobe.n.push(strobe_times[sj].0);
-            traj.strobe.t.push(t);
-            traj.strobe.alpha.push(alpha);
-            traj.strobe.theta.push(theta);
+            strobe.n.push(strobe_times[sj].0);
+            strobe.samples.push(t, alpha, theta);
         }
     }
-    Ok(traj)
+    Ok(Trajectory {
+        samples: Samples::from_equal(times.to_vec(), alphas, thetas),
+        strobe,
+        events: Vec::new(),
+        stats,
+    })
 }
 
 /// Runs one model with dense output and events: the integrator lands exactly on every
@@ -791,9 +782,7 @@ pub fn run_model_dense<const N: usize, M: VectorField<N>>(
     let dense = method.integrate_dense(model, 0.0, y0, &stop_times, events)?;
     let (_, t_reached) = dense.span();
     let mut traj = Trajectory {
-        t: Vec::with_capacity(times.len()),
-        alpha: Vec::with_capacity(times.len()),
-        theta: Vec::with_capacity(times.len()),
+        samples: Samples::with_capacity(times.len()),
         strobe: Strobe::default(),
         events: Vec::new(),
         stats: dense.stats,
@@ -802,9 +791,7 @@ pub fn run_model_dense<const N: usize, M: VectorField<N>>(
         if let Some(sj) = sj {
             let (alpha, theta) = model.observe(state);
             traj.strobe.n.push(strobe_times[sj].0);
-            traj.strobe.t.push(t);
-            traj.strobe.alpha.push(alpha);
-            traj.strobe.theta.push(theta);
+            traj.strobe.samples.push(t, alpha, theta);
         }
     }
     let reached: Vec<f64> = times
@@ -842,9 +829,7 @@ pub fn run_model_dense<const N: usize, M: VectorField<N>>(
     };
     for (t, y) in reached.iter().zip(&states) {
         let (alpha, theta) = model.observe(y);
-        traj.t.push(*t);
-        traj.alpha.push(alpha);
-        traj.theta.push(theta);
+        traj.samples.push(*t, alpha, theta);
     }
     for r in &dense.events {
         let (alpha, theta) = model.observe(&r.y);

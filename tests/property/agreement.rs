@@ -33,7 +33,7 @@ proptest! {
         let times = output_times(20.0, 41);
         let run = |m: Method| run_model(&model, [alpha0, theta0], &m, &times, &shear).unwrap();
         let reference = run(Method::Rk4(Rk4::new(2e-4)));
-        let y_scale = reference.theta.iter().chain(&reference.alpha).fold(0.0f64, |m, v| m.max(v.abs()));
+        let y_scale = reference.samples.theta().iter().chain(reference.samples.alpha()).fold(0.0f64, |m, v| m.max(v.abs()));
         let cases = registry::all(Tolerances::new(1e-8, 1e-10), 2e-3);
         for method in cases {
             let traj = run(method);
@@ -41,13 +41,13 @@ proptest! {
                 None => 1e-8,
                 Some((rtol, atol)) => Stats::accumulated_tolerance(&traj.stats, rtol, atol, y_scale),
             };
-            let err = traj.alpha.iter().zip(&reference.alpha)
-                .chain(traj.theta.iter().zip(&reference.theta))
-                .chain(traj.strobe.theta.iter().zip(&reference.strobe.theta))
+            let err = traj.samples.alpha().iter().zip(reference.samples.alpha())
+                .chain(traj.samples.theta().iter().zip(reference.samples.theta()))
+                .chain(traj.strobe.samples.theta().iter().zip(reference.strobe.samples.theta()))
                 .map(|(a, b)| (a - b).abs())
                 .fold(0.0, f64::max);
             prop_assert!(err <= budget, "{}: max deviation {err:e} > budget {budget:e}", method.name());
-            prop_assert_eq!(traj.strobe.t.len(), reference.strobe.t.len());
+            prop_assert_eq!(traj.strobe.samples.t().len(), reference.strobe.samples.t().len());
         }
     }
 }

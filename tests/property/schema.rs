@@ -142,12 +142,13 @@ fn check(case: &Case) -> Result<(), String> {
     match scene.run() {
         Ok(traj) => {
             let numbers = traj
-                .t
+                .samples
+                .t()
                 .iter()
-                .chain(&traj.alpha)
-                .chain(&traj.theta)
-                .chain(&traj.strobe.theta)
-                .chain(&traj.strobe.alpha);
+                .chain(traj.samples.alpha())
+                .chain(traj.samples.theta())
+                .chain(traj.strobe.samples.theta())
+                .chain(traj.strobe.samples.alpha());
             if let Some(bad) = numbers.clone().find(|x| !x.is_finite()) {
                 return Err(format!("{text}: non-finite output {bad}"));
             }

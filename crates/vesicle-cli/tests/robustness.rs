@@ -499,7 +499,7 @@ fn verify_rejects_a_golden_with_a_tampered_bound() {
     std::fs::copy(from.join(name), dir.path().join(name)).unwrap();
     let path = dir.path().join("tt-f0.1.json");
     let mut g: Golden = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
-    for v in g.theta.iter_mut().chain(&mut g.strobe.theta) {
+    for v in g.samples.theta_mut().iter_mut().chain(g.strobe.theta_mut()) {
         *v += 1e-3;
     }
     g.agreement.bound = 1e300;

@@ -27,20 +27,22 @@ fn dense_output_matches_every_golden_trajectory() {
             }
             Err(e) => panic!("{}: {e}", g.name),
         };
-        assert_eq!(traj.t, g.t, "{}", g.name);
+        assert_eq!(traj.samples.t(), g.samples.t(), "{}", g.name);
         let scale = g
-            .alpha
+            .samples
+            .alpha()
             .iter()
-            .chain(&g.theta)
+            .chain(g.samples.theta())
             .fold(1.0f64, |m, v| m.max(v.abs()));
         let local = rtol * scale + atol;
         let budget =
             g.agreement.bound + traj.stats.accumulated_tolerance(rtol, atol, scale) + 20.0 * local;
         let err = traj
-            .alpha
+            .samples
+            .alpha()
             .iter()
-            .zip(&g.alpha)
-            .chain(traj.theta.iter().zip(&g.theta))
+            .zip(g.samples.alpha())
+            .chain(traj.samples.theta().iter().zip(g.samples.theta()))
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
         assert!(

@@ -108,7 +108,7 @@ fn golden_files_carry_provenance_and_agree() {
             "{}",
             g.name
         );
-        assert_eq!(g.t, scene.times());
+        assert_eq!(g.samples.t(), scene.times());
     }
 }
 
@@ -183,7 +183,7 @@ fn a_tampered_bound_cannot_widen_the_budget() {
     let mut g: golden::Golden = serde_json::from_str(&text).unwrap();
     let honest = g.reference_budget().unwrap();
     assert!(honest < 1e-8, "{honest}");
-    for v in g.alpha.iter_mut().chain(&mut g.strobe.alpha) {
+    for v in g.samples.alpha_mut().iter_mut().chain(g.strobe.alpha_mut()) {
         *v += 1e-3;
     }
     g.agreement.bound = 1e300;
@@ -201,7 +201,7 @@ fn a_tampered_bound_cannot_widen_the_budget() {
     let spec = vesicle_ks::scene::SceneFile::read(&scene_file).unwrap();
     let scene = vesicle_ks::scene::Scene::new(spec)
         .unwrap()
-        .with_times(g.t.clone())
+        .with_times(g.samples.t().to_vec())
         .unwrap();
     for m in verify::verify_methods() {
         let row = verify::verify_row(&scene, &g, &m);

@@ -77,14 +77,16 @@ impl PyTrajectory {
         scene: Py<PyScene>,
     ) -> PyResult<Self> {
         let stats = to_py(py, &traj.stats)?.cast_into::<PyDict>()?.unbind();
+        let (t, alpha, theta) = traj.samples.into_parts();
+        let (strobe_t, strobe_alpha, strobe_theta) = traj.strobe.samples.into_parts();
         Ok(Self {
-            t: frozen_array(py, traj.t)?.unbind(),
-            alpha: frozen_array(py, traj.alpha)?.unbind(),
-            theta: frozen_array(py, traj.theta)?.unbind(),
+            t: frozen_array(py, t)?.unbind(),
+            alpha: frozen_array(py, alpha)?.unbind(),
+            theta: frozen_array(py, theta)?.unbind(),
             strobe_n: frozen_array(py, traj.strobe.n)?.unbind(),
-            strobe_t: frozen_array(py, traj.strobe.t)?.unbind(),
-            strobe_alpha: frozen_array(py, traj.strobe.alpha)?.unbind(),
-            strobe_theta: frozen_array(py, traj.strobe.theta)?.unbind(),
+            strobe_t: frozen_array(py, strobe_t)?.unbind(),
+            strobe_alpha: frozen_array(py, strobe_alpha)?.unbind(),
+            strobe_theta: frozen_array(py, strobe_theta)?.unbind(),
             stats,
             scene,
         })

@@ -215,10 +215,10 @@ impl Analysis {
         match self {
             Analysis::Summary => {
                 let traj = scene.run()?;
-                let last = traj.t.len().checked_sub(1);
+                let last = traj.samples.last();
                 Ok(json!({
-                    "alpha_end": last.map(|k| traj.alpha[k]),
-                    "theta_end": last.map(|k| traj.theta[k]),
+                    "alpha_end": last.map(|(_, alpha, _)| alpha),
+                    "theta_end": last.map(|(_, _, theta)| theta),
                     "stats": traj.stats,
                     "scene_hash": s.hash(),
                     "integrator": integrator_doc(scene.method()),

@@ -177,10 +177,10 @@ pub fn bifurcations(
         .map(|p| {
             let mut b = follow_cycle(&family, &method, p, 1, (from, to), &opts);
             let spp = 200;
-            b.class = map.dense([p.state[0], p.state[1]], 1, spp).ok().map(|d| {
-                let theta: Vec<f64> = d.y.iter().map(|s| s[1]).collect();
-                classify_cycle(&theta, spp, 1, p.winding, &model.shear)
-            });
+            b.class = map
+                .dense([p.state[0], p.state[1]], 1, spp)
+                .ok()
+                .map(|d| classify_cycle(d.theta(), spp, 1, p.winding, &model.shear));
             serde_json::json!({
                 "class": b.class,
                 "map": b.map,

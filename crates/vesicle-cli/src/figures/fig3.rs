@@ -62,10 +62,7 @@ pub(super) fn fig3a(tick: &(dyn Fn() + Sync)) -> FigureOutput {
                 Outcome::Converged(c) => {
                     let spp = 400;
                     map.dense(*c.points.last().expect("cycle"), c.period, spp)
-                        .map(|d| {
-                            let th: Vec<f64> = d.y.iter().map(|y| y[1]).collect();
-                            classify_cycle(&th, spp, c.period, c.winding, &m.shear)
-                        })
+                        .map(|d| classify_cycle(d.theta(), spp, c.period, c.winding, &m.shear))
                         .map_err(|e| format!("cycle sampling failed: {e}"))
                 }
                 Outcome::Unconverged { .. } => {

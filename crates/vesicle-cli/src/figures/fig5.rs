@@ -183,8 +183,8 @@ pub(super) fn fig5de() -> FigureOutput {
         for a in &t.attractors {
             let y0 = [a.alpha, a.theta_over_pi * PI];
             if let Ok(d) = map.dense(y0, a.period, 400) {
-                let x: Vec<f64> = d.y.iter().map(|y| y[1] / PI).collect();
-                let y: Vec<f64> = d.y.iter().map(|y| y[0]).collect();
+                let x: Vec<f64> = d.theta().iter().map(|th| th / PI).collect();
+                let y: Vec<f64> = d.alpha().to_vec();
                 let label = format!("({g0}, {eta})");
                 let centre = 0.5 * (a.theta_over_pi_range[0] + a.theta_over_pi_range[1]);
                 if reduce_theta_over_pi(centre * PI).abs() > 0.25 {

@@ -207,7 +207,7 @@ pub(super) fn fig9(tick: &(dyn Fn() + Sync)) -> FigureOutput {
         let mut pt = Panel::new(format!("θ, f_γ* = {f}"), "t f_γ", "θ/π");
         for (k, a) in t.attractors.iter().take(3).enumerate() {
             if let Ok(d) = map.dense([a.alpha, a.theta_over_pi * PI], a.period.max(1), 1000) {
-                let tf: Vec<f64> = d.t.iter().map(|x| x * f).collect();
+                let tf: Vec<f64> = d.t().iter().map(|x| x * f).collect();
                 let class = serde_json::to_value(a.class)
                     .ok()
                     .and_then(|v| v.as_str().map(String::from))
@@ -215,13 +215,13 @@ pub(super) fn fig9(tick: &(dyn Fn() + Sync)) -> FigureOutput {
                 let l = format!("cycle {} ({class}, period {})", k + 1, a.period);
                 let (sa, st) = if k == 0 {
                     (
-                        Series::line(l.clone(), tf.clone(), d.y.iter().map(|y| y[0]).collect()),
-                        Series::line(l, tf, d.y.iter().map(|y| y[1] / PI).collect()),
+                        Series::line(l.clone(), tf.clone(), d.alpha().to_vec()),
+                        Series::line(l, tf, d.theta().iter().map(|th| th / PI).collect()),
                     )
                 } else {
                     (
-                        Series::dashed(l.clone(), tf.clone(), d.y.iter().map(|y| y[0]).collect()),
-                        Series::dashed(l, tf, d.y.iter().map(|y| y[1] / PI).collect()),
+                        Series::dashed(l.clone(), tf.clone(), d.alpha().to_vec()),
+                        Series::dashed(l, tf, d.theta().iter().map(|th| th / PI).collect()),
                     )
                 };
                 pa = pa.with(sa.color(1 - k.min(1) + 2 * (k / 2)));

@@ -221,9 +221,9 @@ pub(crate) fn trace(
     start[1] = PI * reduce_theta_over_pi(start[1]);
     let d = map.dense(start, periods.max(period), spp).ok()?;
     Some(CycleTrace {
-        tf: d.t.iter().map(|t| t * f).collect(),
-        alpha: d.y.iter().map(|y| y[0]).collect(),
-        theta: d.y.iter().map(|y| y[1] / PI).collect(),
+        tf: d.t().iter().map(|t| t * f).collect(),
+        alpha: d.alpha().to_vec(),
+        theta: d.theta().iter().map(|th| th / PI).collect(),
     })
 }
 

@@ -14,6 +14,7 @@ use std::time::Instant;
 use vesicle_ks::integrate::{Ladder, Method};
 use vesicle_ks::model::VectorField;
 use vesicle_ks::scene::{ModelVisitor, Scene, Trajectory};
+use vesicle_ks::Samples;
 use vesicle_plot::{Figure, Panel, Series};
 
 /// Target errors of the summary table.
@@ -24,12 +25,9 @@ pub const TARGETS: [f64; 3] = [1e-4, 1e-6, 1e-9];
 pub struct Reference {
     /// How it was obtained.
     pub source: String,
-    /// Times.
-    pub t: Vec<f64>,
-    /// alpha.
-    pub alpha: Vec<f64>,
-    /// theta.
-    pub theta: Vec<f64>,
+    /// Times, alpha and theta.
+    #[serde(flatten)]
+    pub samples: Samples,
     /// Max disagreement of the two independent references it was checked against.
     pub agreement: f64,
 }
@@ -70,11 +68,11 @@ pub struct Row {
 /// Errors of a trajectory against the reference: (max over all times, final time).
 pub fn errors(reference: &Reference, alpha: &[f64], theta: &[f64]) -> (f64, f64) {
     let dev = |k: usize| {
-        (alpha[k] - reference.alpha[k])
+        (alpha[k] - reference.samples.alpha()[k])
             .abs()
-            .max((theta[k] - reference.theta[k]).abs())
+            .max((theta[k] - reference.samples.theta()[k]).abs())
     };
-    let n = reference.t.len();
+    let n = reference.samples.len();
     ((0..n).map(dev).fold(0.0, f64::max), dev(n - 1))
 }
 
@@ -132,7 +130,7 @@ pub fn our_row(
 }
 
 fn fill(row: &mut Row, reference: &Reference, traj: &Trajectory, wmin: f64, wmed: f64) {
-    let (e, ef) = errors(reference, &traj.alpha, &traj.theta);
+    let (e, ef) = errors(reference, traj.samples.alpha(), traj.samples.theta());
     row.error = Some(e);
     row.error_final = Some(ef);
     row.wall_min = Some(wmin);
@@ -151,9 +149,10 @@ pub fn rhs_cost(scene: &Scene, traj: &Trajectory) -> f64 {
         fn visit<const N: usize, M: VectorField<N>>(self, model: &M, _y0: [f64; N]) -> f64 {
             let states: Vec<(f64, [f64; N])> = self
                 .0
-                .t
+                .samples
+                .t()
                 .iter()
-                .zip(self.0.alpha.iter().zip(&self.0.theta))
+                .zip(self.0.samples.alpha().iter().zip(self.0.samples.theta()))
                 .map(|(&t, (&a, &th))| {
                     (
                         t,
@@ -328,7 +327,7 @@ pub fn batch(
                 .par_iter()
                 .map(|s| {
                     s.run_with(method)
-                        .map(|t| t.theta[0])
+                        .map(|t| t.samples.theta()[0])
                         .map_err(|e| e.to_string())
                 })
                 .collect()

@@ -17,6 +17,7 @@ use pyo3::types::PyList;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use vesicle_ks::scene::SceneFile;
+use vesicle_ks::Samples;
 
 /// The script module the bridge calls.
 pub const SCRIPT: &str = "reference/python/vesicle_ref/solve.py";
@@ -57,12 +58,9 @@ pub enum ReferenceError {
 /// Arrays and metadata returned by `vesicle_ref.solve.solve`.
 #[derive(Debug, Clone, Deserialize)]
 pub struct ReferenceSolution {
-    /// Sample times.
-    pub t: Vec<f64>,
-    /// alpha.
-    pub alpha: Vec<f64>,
-    /// theta.
-    pub theta: Vec<f64>,
+    /// Sample times, alpha and theta.
+    #[serde(flatten)]
+    pub samples: Samples,
     /// Library statistics.
     pub stats: serde_json::Value,
     /// Library.
@@ -224,17 +222,20 @@ pub fn solve(
     let text = text.map_err(fail)?;
     let sol: ReferenceSolution =
         serde_json::from_str(&text).map_err(|e| fail(format!("unexpected result shape: {e}")))?;
-    if sol.t.len() != t_eval.len()
-        || sol.alpha.len() != t_eval.len()
-        || sol.theta.len() != t_eval.len()
-    {
+    if sol.samples.len() != t_eval.len() {
         return Err(fail(format!(
             "returned {} samples for {} requested times",
-            sol.t.len(),
+            sol.samples.len(),
             t_eval.len()
         )));
     }
-    if sol.alpha.iter().chain(&sol.theta).any(|v| !v.is_finite()) {
+    if sol
+        .samples
+        .alpha()
+        .iter()
+        .chain(sol.samples.theta())
+        .any(|v| !v.is_finite())
+    {
         return Err(fail("returned a non-finite value".into()));
     }
     Ok(sol)

@@ -65,10 +65,11 @@ pub fn reference(
     let a = solve(scene, label, "scipy", "DOP853", 1e-13, 1e-15, t_eval)?;
     let b = solve(scene, label, "diffrax", "Dopri8", 1e-13, 1e-15, t_eval)?;
     let agreement = a
-        .alpha
+        .samples
+        .alpha()
         .iter()
-        .zip(&b.alpha)
-        .chain(a.theta.iter().zip(&b.theta))
+        .zip(b.samples.alpha())
+        .chain(a.samples.theta().iter().zip(b.samples.theta()))
         .map(|(x, y)| (x - y).abs())
         .fold(0.0, f64::max);
     if agreement > 1e-9 {
@@ -79,9 +80,7 @@ pub fn reference(
     }
     Ok(Reference {
         source: "scipy DOP853 rtol 1e-13 (checked against diffrax Dopri8 rtol 1e-13)".into(),
-        t: a.t,
-        alpha: a.alpha,
-        theta: a.theta,
+        samples: a.samples,
         agreement,
     })
 }
@@ -104,7 +103,7 @@ pub fn peer_row(
         ..Row::default()
     };
     let scene_json = serde_json::to_string(scene).expect("scenes serialise");
-    let t_eval = reference.t.clone();
+    let t_eval = reference.samples.t().to_vec();
     let res = call("run_peer", |_, f| {
         f.call1((
             scene_json.as_str(),
@@ -127,11 +126,13 @@ pub fn peer_row(
                     .unwrap_or_default()
             };
             let (alpha, theta) = (arr("alpha"), arr("theta"));
-            if alpha.len() != reference.t.len() || theta.len() != reference.t.len() {
+            if alpha.len() != reference.samples.t().len()
+                || theta.len() != reference.samples.t().len()
+            {
                 row.failure = Some(format!(
                     "returned {} samples for {}",
                     alpha.len(),
-                    reference.t.len()
+                    reference.samples.t().len()
                 ));
                 return row;
             }

@@ -11,9 +11,10 @@
 
 use super::{solve, ReferenceError, ReferenceSolution};
 use crate::provenance::SceneHash;
-use crate::verify::golden::{self, Agreement, Golden, GoldenStrobe, SolverRecord, FORMAT};
+use crate::verify::golden::{self, Agreement, Golden, SolverRecord, FORMAT};
 use std::path::{Path, PathBuf};
 use vesicle_ks::scene::{merge_stops, output_times, SceneFile};
+use vesicle_ks::Samples;
 
 /// Reference tolerance: as tight as both libraries hold in double precision.
 pub const RTOL: f64 = golden::REFERENCE_RTOL;
@@ -43,16 +44,17 @@ pub fn regenerate_one(dir: &Path, scene_file: &Path) -> Result<PathBuf, Referenc
     let check = solve(&spec, &label, "diffrax", "Dopri8", RTOL, ATOL, &t_eval)?;
 
     let scale = primary
-        .alpha
+        .samples
+        .alpha()
         .iter()
-        .chain(&primary.theta)
+        .chain(primary.samples.theta())
         .fold(1.0f64, |m, v| m.max(v.abs()));
     let bound = golden::reference_bound(steps_of(&primary) + steps_of(&check), RTOL, ATOL, scale);
     let (mut max_a, mut max_t, mut worst_t, mut worst) = (0.0f64, 0.0f64, 0.0, 0.0f64);
     for k in 0..t_eval.len() {
         let (da, dt) = (
-            (primary.alpha[k] - check.alpha[k]).abs(),
-            (primary.theta[k] - check.theta[k]).abs(),
+            (primary.samples.alpha()[k] - check.samples.alpha()[k]).abs(),
+            (primary.samples.theta()[k] - check.samples.theta()[k]).abs(),
         );
         max_a = max_a.max(da);
         max_t = max_t.max(dt);
@@ -66,14 +68,31 @@ pub fn regenerate_one(dir: &Path, scene_file: &Path) -> Result<PathBuf, Referenc
                 "SciPy DOP853 and diffrax Dopri8 part at t = {}: {var} differs by {:e} > bound {bound:e} (alpha {} vs {}, theta {} vs {})",
                 t_eval[k],
                 da.max(dt),
-                primary.alpha[k],
-                check.alpha[k],
-                primary.theta[k],
-                check.theta[k]
+                primary.samples.alpha()[k],
+                check.samples.alpha()[k],
+                primary.samples.theta()[k],
+                check.samples.theta()[k]
             )));
         }
     }
 
+    // Split the reference back into the output times and the stroboscopic ones.
+    let (mut alpha, mut theta) = (vec![0.0; times.len()], vec![0.0; times.len()]);
+    let mut strobe = Samples::default();
+    for ((&(t, si, sj), a), th) in stops
+        .iter()
+        .zip(primary.samples.alpha())
+        .zip(primary.samples.theta())
+    {
+        if let Some(si) = si {
+            alpha[si] = *a;
+            theta[si] = *th;
+        }
+        if sj.is_some() {
+            strobe.push(t, *a, *th);
+        }
+    }
+    let samples = Samples::new(times, alpha, theta).map_err(|e| regen(e.to_string()))?;
     let mut g = Golden {
         format: FORMAT.into(),
         name: scene_file
@@ -111,24 +130,9 @@ pub fn regenerate_one(dir: &Path, scene_file: &Path) -> Result<PathBuf, Referenc
             bound,
             worst_t,
         },
-        t: times,
-        alpha: Vec::new(),
-        theta: Vec::new(),
-        strobe: GoldenStrobe::default(),
+        samples,
+        strobe,
     };
-    g.alpha = vec![0.0; g.t.len()];
-    g.theta = vec![0.0; g.t.len()];
-    for (k, &(t, si, sj)) in stops.iter().enumerate() {
-        if let Some(si) = si {
-            g.alpha[si] = primary.alpha[k];
-            g.theta[si] = primary.theta[k];
-        }
-        if sj.is_some() {
-            g.strobe.t.push(t);
-            g.strobe.alpha.push(primary.alpha[k]);
-            g.strobe.theta.push(primary.theta[k]);
-        }
-    }
     g.content_hash = g.compute_content_hash();
     let path = golden::golden_path(dir, scene_file);
     crate::output::write_file(&path, g.to_text().as_bytes()).map_err(|e| regen(e.to_string()))?;

@@ -16,6 +16,7 @@ use crate::provenance::SceneHash;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use vesicle_ks::scene::SceneFile;
+use vesicle_ks::Samples;
 
 /// Format tag of golden files.
 pub const FORMAT: &str = "vesicle-ks golden v1";
@@ -65,18 +66,6 @@ pub struct Agreement {
     pub worst_t: f64,
 }
 
-/// Samples at `t = n/f`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
-pub struct GoldenStrobe {
-    /// Times.
-    pub t: Vec<f64>,
-    /// alpha.
-    pub alpha: Vec<f64>,
-    /// theta.
-    pub theta: Vec<f64>,
-}
-
 /// A golden file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -104,14 +93,11 @@ pub struct Golden {
     pub cross_check: SolverRecord,
     /// Their agreement.
     pub agreement: Agreement,
-    /// Output times.
-    pub t: Vec<f64>,
-    /// alpha at `t`.
-    pub alpha: Vec<f64>,
-    /// theta at `t`.
-    pub theta: Vec<f64>,
-    /// Stroboscopic samples.
-    pub strobe: GoldenStrobe,
+    /// alpha and theta at the output times.
+    #[serde(flatten)]
+    pub samples: Samples,
+    /// Stroboscopic samples (at `t = n/f`; an object `{t, alpha, theta}`).
+    pub strobe: Samples,
 }
 
 /// A golden file is missing, unreadable, corrupt or stale.
@@ -201,22 +187,11 @@ impl Golden {
                     .into(),
             ));
         }
-        let n = g.t.len();
-        if n == 0
-            || g.alpha.len() != n
-            || g.theta.len() != n
-            || g.strobe.alpha.len() != g.strobe.t.len()
-            || g.strobe.theta.len() != g.strobe.t.len()
-        {
-            return Err(err("array lengths do not match".into()));
+        // Equal array lengths were checked on reading ([`Samples`]).
+        if g.samples.is_empty() {
+            return Err(err("no samples".into()));
         }
-        let all =
-            g.t.iter()
-                .chain(&g.alpha)
-                .chain(&g.theta)
-                .chain(&g.strobe.t)
-                .chain(&g.strobe.alpha)
-                .chain(&g.strobe.theta);
+        let all = (g.samples.iter().chain(g.strobe.iter())).flat_map(|(t, a, th)| [t, a, th]);
         if let Some(v) = all.into_iter().find(|v| !v.is_finite()) {
             return Err(err(format!("non-finite value {v}")));
         }
@@ -235,11 +210,12 @@ impl Golden {
     /// The largest stored |alpha|, |theta| (output and stroboscopic times), at least 1: the
     /// `|y|_max` of [`reference_bound`].
     pub fn scale(&self) -> f64 {
-        self.alpha
+        self.samples
+            .alpha()
             .iter()
-            .chain(&self.theta)
-            .chain(&self.strobe.alpha)
-            .chain(&self.strobe.theta)
+            .chain(self.samples.theta())
+            .chain(self.strobe.alpha())
+            .chain(self.strobe.theta())
             .fold(1.0f64, |m, v| m.max(v.abs()))
     }
 

@@ -92,8 +92,10 @@ fn max_dev(a: &[f64], b: &[f64]) -> f64 {
 
 fn errors(traj: &Trajectory, g: &Golden) -> (f64, f64) {
     (
-        max_dev(&traj.alpha, &g.alpha).max(max_dev(&traj.strobe.alpha, &g.strobe.alpha)),
-        max_dev(&traj.theta, &g.theta).max(max_dev(&traj.strobe.theta, &g.strobe.theta)),
+        max_dev(traj.samples.alpha(), g.samples.alpha())
+            .max(max_dev(traj.strobe.samples.alpha(), g.strobe.alpha())),
+        max_dev(traj.samples.theta(), g.samples.theta())
+            .max(max_dev(traj.strobe.samples.theta(), g.strobe.theta())),
     )
 }
 
@@ -139,9 +141,10 @@ pub fn verify_row(scene: &Scene, golden: &Golden, method: &Method) -> Row {
                 .tolerances()
                 .expect("adaptive methods have tolerances");
             let scale = golden
-                .theta
+                .samples
+                .theta()
                 .iter()
-                .chain(&golden.alpha)
+                .chain(golden.samples.alpha())
                 .fold(1.0f64, |m, v| m.max(v.abs()));
             let interpolant = if scene.output() == OutputMode::Dense {
                 DENSE_LOCAL_TOLERANCES * (rtol * scale + atol)
@@ -157,8 +160,8 @@ pub fn verify_row(scene: &Scene, golden: &Golden, method: &Method) -> Row {
             }))
             .map(|half| {
                 let (da, dt) = (
-                    max_dev(&traj.alpha, &half.alpha),
-                    max_dev(&traj.theta, &half.theta),
+                    max_dev(traj.samples.alpha(), half.samples.alpha()),
+                    max_dev(traj.samples.theta(), half.samples.theta()),
                 );
                 2.0 * 16.0 / 15.0 * da.max(dt) + 1e-12
             }),
@@ -205,7 +208,7 @@ pub fn load_all(dir: &Path) -> Result<Vec<(Scene, Golden)>, GoldenError> {
             let g = Golden::load(&golden::golden_path(dir, &path), &spec)?;
             // Compare on exactly the golden times.
             let scene = Scene::new(spec)
-                .and_then(|s| s.with_times(g.t.clone()))
+                .and_then(|s| s.with_times(g.samples.t().to_vec()))
                 .map_err(|e| err(e.to_string()))?;
             Ok((scene, g))
         })
