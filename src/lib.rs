@@ -45,9 +45,9 @@
 //! }"#;
 //! let scene = Scene::new(SceneFile::parse(json, "example")?)?;
 //! let run = scene.run()?;
-//! assert_eq!(run.t, vec![0.0, 10.0, 20.0]);
+//! assert_eq!(run.samples.t(), [0.0, 10.0, 20.0]);
 //! assert_eq!(run.strobe.n, vec![0, 1, 2]); // t = 0, 10, 20 are whole periods
-//! assert!(run.alpha.iter().all(|a| *a > 0.0 && *a < 0.356));
+//! assert!(run.samples.alpha().iter().all(|a| *a > 0.0 && *a < 0.356));
 //!
 //! // A bad field is an error that names it and its range.
 //! let bad = json.replace("\"eta_in\": 1.0", "\"eta_in\": -1.0");
