@@ -6,6 +6,7 @@ use thiserror::Error;
 
 /// A numerical failure of an integrator. Each variant says where (time and state) and why.
 #[derive(Debug, Clone, Error, PartialEq)]
+#[non_exhaustive]
 pub enum IntegrateError {
     /// A step (or a stage of one) left the model's domain.
     #[error("state left the model's domain at t = {t}: {reason} (state {state:?})")]
@@ -72,6 +73,7 @@ pub enum IntegrateError {
 
 /// An invalid scene: names the field, the value and the allowed range.
 #[derive(Debug, Clone, Error, PartialEq)]
+#[non_exhaustive]
 pub enum SceneError {
     /// A field is outside its allowed range.
     #[error("invalid scene field `{field}` = {value}: allowed {allowed}")]

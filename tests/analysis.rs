@@ -1,5 +1,6 @@
 //! Analyses on cases with known answers, and the paper's Sec. IV numbers as checks.
 
+use approx::{abs_diff_eq, assert_abs_diff_eq};
 use std::f64::consts::PI;
 use vesicle_ks::analysis::attractors::*;
 use vesicle_ks::analysis::bifurcation::*;
@@ -53,7 +54,7 @@ fn tt_scene_high_frequency_has_two_attractors() {
         classes.contains(&CycleClass::TtBased) && classes.contains(&CycleClass::AroundMinusHalfPi)
     );
     let sum: f64 = t.attractors.iter().map(|a| a.basin_fraction).sum();
-    assert!((sum - 1.0).abs() < 1e-12);
+    assert_abs_diff_eq!(sum, 1.0, epsilon = 1e-12);
 }
 
 #[test]
@@ -65,7 +66,10 @@ fn tt_scene_low_frequency_has_one_attractor() {
     // Low frequency: theta swings between -theta_0 and +theta_0 (Sec. IV); at f = 0.05 the
     // vesicle almost relaxes, so the swing is close to theta_0/pi = 0.150 (within 5 %).
     let hi = t.attractors[0].theta_over_pi_range[1];
-    assert!((hi - 0.150).abs() < 0.0075, "theta max/pi = {hi}");
+    assert!(
+        abs_diff_eq!(hi, 0.150, epsilon = 0.0075),
+        "theta max/pi = {hi}"
+    );
 }
 
 /// The fixed-shape model with zero mean shear is time reversible: the period map is the
@@ -111,7 +115,7 @@ fn rigid_tumbling_period_is_exact() {
         1e-14,
     ));
     let y = method.integrate(&model, 0.0, [0.0], &[period]).unwrap().y[0][0];
-    assert!((y + PI).abs() < 1e-8, "theta(T) = {y}");
+    assert!(abs_diff_eq!(y, -PI, epsilon = 1e-8), "theta(T) = {y}");
 }
 
 /// Rigid model with mean shear: theta depends on time only through the strain
@@ -134,7 +138,7 @@ fn rigid_rotation_number_is_exact() {
     let rho = rotation_number(&map, [0.1], 10, m).unwrap();
     let exact = -gm * (1.0 - b * b).sqrt() / (2.0 * PI * f);
     assert!(
-        (rho - exact).abs() < 1.0 / m as f64,
+        abs_diff_eq!(rho, exact, epsilon = 1.0 / m as f64),
         "rho = {rho}, exact {exact}"
     );
 }
@@ -189,8 +193,8 @@ fn fold_of_second_cycle() {
     assert_eq!(b.kind, BifurcationKind::Fold);
     let fc = b.parameter;
     assert!(b.precision < 1e-6, "{b:?}");
-    assert!((b.spectrum[0].0 - 1.0).abs() < 1e-6, "{b:?}");
-    assert!((fc - 0.11).abs() < 0.005, "f_c = {fc}");
+    assert!(abs_diff_eq!(b.spectrum[0].0, 1.0, epsilon = 1e-6), "{b:?}");
+    assert!(abs_diff_eq!(fc, 0.11, epsilon = 0.005), "f_c = {fc}");
     assert!(second_cycle_node(1.0, 1.0, fc * 1.02, &method).is_some());
     assert!(second_cycle_node(1.0, 1.0, fc * 0.98, &method).is_none());
 }
@@ -242,7 +246,7 @@ fn through_sphere_start_is_a_status() {
 #[test]
 fn steady_boundaries_low_shear_limit() {
     let b = steady::boundaries(&PaperFitV09, 0.05, 1e-3).unwrap();
-    assert!((b.eta_tt_end - 5.27).abs() < 0.1, "{b:?}");
+    assert!(abs_diff_eq!(b.eta_tt_end, 5.27, epsilon = 0.1), "{b:?}");
     assert!(b.eta_tb_start >= b.eta_tt_end - 2e-3);
 }
 
@@ -290,7 +294,10 @@ fn locking_window_edges_bound_the_locked_plateau() {
     let width = hi - lo;
     for f in [lo + 0.05 * width, hi - 0.05 * width] {
         let r = rho(f);
-        assert!((r + 1.0).abs() < 1e-4, "inside at f = {f}: rho = {r}");
+        assert!(
+            abs_diff_eq!(r, -1.0, epsilon = 1e-4),
+            "inside at f = {f}: rho = {r}"
+        );
     }
     for f in [lo - 0.2 * width, hi + 0.2 * width] {
         let r = rho(f);
@@ -313,7 +320,7 @@ fn second_cycle_at_low_amplitude_ends_in_a_pitchfork() {
         panic!("{:?}", s.first)
     };
     assert_eq!(b.kind, BifurcationKind::SymmetryBreakingPitchfork);
-    assert!((b.spectrum[0].0 + 1.0).abs() < 1e-6, "{b:?}");
+    assert!(abs_diff_eq!(b.spectrum[0].0, -1.0, epsilon = 1e-6), "{b:?}");
     assert!(b.parameter > 0.0158 && b.parameter < 0.017, "{b:?}");
 }
 
@@ -379,8 +386,10 @@ fn fixed_point_search_finds_repelling_symmetric_saddles() {
     for p in strong {
         let q = p.half_map_multipliers.as_ref().expect("symmetric");
         let mu = q[0];
-        assert!(
-            (mu.0 * mu.0 - mu.1 * mu.1 - p.multipliers[0]).abs() < 1e-6 * p.multipliers[0].abs()
+        assert_abs_diff_eq!(
+            mu.0 * mu.0 - mu.1 * mu.1,
+            p.multipliers[0],
+            epsilon = 1e-6 * p.multipliers[0].abs()
         );
     }
 }

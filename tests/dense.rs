@@ -3,6 +3,9 @@
 //! exact landing (bisection on stop times), events with direction and termination, and
 //! errors outside the span (backward included). Each test states its error budget.
 
+mod common;
+use approx::{abs_diff_eq, assert_abs_diff_eq};
+use common::tt_model;
 use vesicle_ks::error::IntegrateError;
 use vesicle_ks::integrate::diffsol::{Diffsol, Scheme};
 use vesicle_ks::integrate::dop853::Dop853;
@@ -13,17 +16,6 @@ use vesicle_ks::integrate::{
 };
 use vesicle_ks::model::{Deformable, PaperFitV09, ShearProtocol, VectorField, Viscosities};
 use vesicle_ks::scene::OutputMode;
-
-fn tt_model() -> Deformable<PaperFitV09> {
-    Deformable::new(
-        PaperFitV09,
-        Viscosities {
-            eta_in: 1.0,
-            eta_mb: 0.0,
-        },
-        ShearProtocol::oscillatory(1.0, 0.1),
-    )
-}
 
 const Y0: [f64; 2] = [0.325, 0.0];
 
@@ -66,7 +58,10 @@ fn dop853_interpolant_has_local_order_eight() {
         })
         .collect();
     let p = convergence_order(&hs, &errs);
-    assert!((p - 8.0).abs() <= 0.8, "fitted order {p} from {errs:?}");
+    assert!(
+        abs_diff_eq!(p, 8.0, epsilon = 0.8),
+        "fitted order {p} from {errs:?}"
+    );
 }
 
 /// At every step node the dense solution returns the stepped state bit for bit (the segment
@@ -107,8 +102,16 @@ fn rk4_dense_equals_exact_landing_on_the_paper_grid() {
         vesicle_ks::scene::run_model_dense(&model, Y0, &m, &times, &shear, OutputMode::Dense, &[])
             .unwrap();
     for k in 0..times.len() {
-        assert!((exact.samples.alpha()[k] - dense.samples.alpha()[k]).abs() <= 1e-13);
-        assert!((exact.samples.theta()[k] - dense.samples.theta()[k]).abs() <= 1e-13);
+        assert_abs_diff_eq!(
+            exact.samples.alpha()[k],
+            dense.samples.alpha()[k],
+            epsilon = 1e-13
+        );
+        assert_abs_diff_eq!(
+            exact.samples.theta()[k],
+            dense.samples.theta()[k],
+            epsilon = 1e-13
+        );
     }
     assert_eq!(exact.strobe.samples.alpha(), dense.strobe.samples.alpha());
 }
@@ -191,7 +194,7 @@ fn event_times_agree_with_exact_landing() {
         let budget = 10.0 * 5.0 * e / slope;
         let reference = bisect_extremum(&model, (ev.t - 0.05).max(1e-3), ev.t + 0.05);
         assert!(
-            (ev.t - reference).abs() <= budget,
+            abs_diff_eq!(ev.t, reference, epsilon = budget),
             "event at {} vs exact landing {reference}: {:e} > {budget:e}",
             ev.t,
             (ev.t - reference).abs()
@@ -277,7 +280,7 @@ fn terminal_event_ends_the_run() {
     let (_, t_end) = sol.span();
     let last = sol.events.last().unwrap();
     assert_eq!((last.event, last.t), (0, t_end));
-    assert!((last.y[0] - 0.33).abs() <= 1e-12);
+    assert_abs_diff_eq!(last.y[0], 0.33, epsilon = 1e-12);
     assert!(sol.events.iter().all(|e| e.t <= t_end));
     assert!(t_end < 40.0);
     assert_eq!(

@@ -2,6 +2,7 @@
 //! the report `vesicle geometry` prints, the shape functions behind the `ShapeFunctions`
 //! trait over the whole supported range of `V*`, and the deformable KS model driven by them.
 
+use approx::{abs_diff_eq, assert_abs_diff_eq};
 use proptest::prelude::*;
 use vesicle_ks::model::geometry::{
     geometry_report, EllipsoidFamily, GeometryError, ShapeFamily, MAX_REDUCED_VOLUME,
@@ -31,8 +32,12 @@ fn report_has_every_field_of_the_cli_json() {
         );
     }
     let axes = report.axes.unwrap();
-    assert!((axes[0] * axes[1] * axes[2] - 1.0).abs() < 1e-14);
-    assert!(((axes[0] - axes[1]) / (axes[0] + axes[1]) - 0.2).abs() < 1e-12);
+    assert_abs_diff_eq!(axes[0] * axes[1] * axes[2], 1.0, epsilon = 1e-14);
+    assert_abs_diff_eq!(
+        (axes[0] - axes[1]) / (axes[0] + axes[1]),
+        0.2,
+        epsilon = 1e-12
+    );
     // below the rest shape the restoring force pushes towards it
     assert!(report.restoring_force.unwrap() > 0.0);
     // without alpha only the family's numbers are printed
@@ -93,12 +98,12 @@ proptest! {
         let h = 1e-6 * a.min(am - a);
         let f = dynamic.f2(a);
         let fd = (dynamic.f2(a + h).value - dynamic.f2(a - h).value) / (2.0 * h);
-        prop_assert!((f.slope - fd).abs() < 1e-6 * (1.0 + fd.abs()), "f2' {} vs {fd}", f.slope);
-        prop_assert!((rest_shape_root(dynamic) - ar).abs() < 1e-11);
+        prop_assert!(abs_diff_eq!(f.slope, fd, epsilon = 1e-6 * (1.0 + fd.abs())), "f2' {} vs {fd}", f.slope);
+        prop_assert!(abs_diff_eq!(rest_shape_root(dynamic), ar, epsilon = 1e-11));
         let direct = ShapeFamily::new(v).unwrap().at_alpha(a).unwrap();
         let s = dynamic.restoring_force(a).value;
-        prop_assert!((s - direct.restoring_force).abs() < 1e-10 * (1.0 + direct.restoring_force.abs()));
-        prop_assert!((f.value - direct.f2).abs() < 1e-12);
+        prop_assert!(abs_diff_eq!(s, direct.restoring_force, epsilon = 1e-10 * (1.0 + direct.restoring_force.abs())));
+        prop_assert!(abs_diff_eq!(f.value, direct.f2, epsilon = 1e-12));
     }
 }
 
@@ -139,7 +144,7 @@ fn deformable_model_relaxes_to_the_computed_rest_shape() {
             );
         }
         assert!(
-            (y[0] - rest).abs() < 1e-8,
+            abs_diff_eq!(y[0], rest, epsilon = 1e-8),
             "from {start}: alpha = {} vs rest {rest}",
             y[0]
         );
@@ -173,14 +178,14 @@ fn membrane_viscosity_acts_as_an_interior_viscosity_weighted_by_f3() {
                     alpha,
                 );
                 assert!(
-                    (with.value - folded.value).abs() < 1e-13,
+                    abs_diff_eq!(with.value, folded.value, epsilon = 1e-13),
                     "{with:?} vs {folded:?}"
                 );
                 let h = 1e-6;
                 let b = |a: f64| tumbling_factor(&shape, Viscosities { eta_in, eta_mb }, a).value;
                 let fd = (b(alpha + h) - b(alpha - h)) / (2.0 * h);
                 assert!(
-                    (with.slope - fd).abs() < 1e-7 * (1.0 + fd.abs()),
+                    abs_diff_eq!(with.slope, fd, epsilon = 1e-7 * (1.0 + fd.abs())),
                     "dB/dalpha at {alpha}: {} vs {fd}",
                     with.slope
                 );

@@ -2,6 +2,9 @@
 //! stroboscopic times, and the hard cases of MODEL.md (a clear error or a result within
 //! budget, never NaN).
 
+mod common;
+use approx::abs_diff_eq;
+use common::tt_model;
 use vesicle_ks::error::IntegrateError;
 use vesicle_ks::integrate::diffsol::{Diffsol, Scheme};
 use vesicle_ks::integrate::rk4::Rk4;
@@ -10,17 +13,6 @@ use vesicle_ks::model::{
     Deformable, DomainViolation, PaperFitV09, ShapeFunctions, ShearProtocol, Viscosities,
 };
 use vesicle_ks::scene::{output_times, run_model};
-
-fn tt_model() -> Deformable<PaperFitV09> {
-    Deformable::new(
-        PaperFitV09,
-        Viscosities {
-            eta_in: 1.0,
-            eta_mb: 0.0,
-        },
-        ShearProtocol::oscillatory(1.0, 0.1),
-    )
-}
 
 use vesicle_ks::integrate::convergence_order as slope;
 
@@ -45,7 +37,7 @@ fn rk4_converges_with_order_four() {
         .collect();
     let p = slope(&dts, &errs);
     assert!(
-        (p - 4.0).abs() <= 0.2,
+        abs_diff_eq!(p, 4.0, epsilon = 0.2),
         "fitted order {p} from errors {errs:?}"
     );
 }
@@ -74,7 +66,7 @@ fn dop853_converges_with_order_eight() {
     let dts: Vec<f64> = steps.iter().map(|&n| 10.0 / n as f64).collect();
     let p = slope(&dts, &errs);
     assert!(
-        (p - 8.0).abs() <= 0.4,
+        abs_diff_eq!(p, 8.0, epsilon = 0.4),
         "fitted order {p} from errors {errs:?}"
     );
     eprintln!("dop853 fitted order {p:.3}, errors {errs:?}");
@@ -114,7 +106,7 @@ fn zero_shear_relaxes_to_rest_shape_from_both_sides() {
             .unwrap();
         let [alpha, theta] = sol.y[0];
         assert!(
-            (alpha - a0).abs() < 1e-10,
+            abs_diff_eq!(alpha, a0, epsilon = 1e-10),
             "from {start}: alpha = {alpha}, alpha_0 = {a0}"
         );
         assert_eq!(theta, 0.3, "no shear, no rotation");
@@ -243,7 +235,7 @@ fn coarse_step_through_the_sphere_is_a_domain_error() {
         .unwrap()
         .y[0];
     assert!(
-        (fine[1] - adaptive[1]).abs() < 1e-7,
+        abs_diff_eq!(fine[1], adaptive[1], epsilon = 1e-7),
         "{fine:?} vs {adaptive:?}"
     );
 }
@@ -257,7 +249,7 @@ fn bad_tolerances_are_named_setting_errors() {
         let bad = match method {
             Method::Adaptive(d) => Method::Adaptive(Diffsol { atol: -1.0, ..d }),
             Method::Explicit(e) => Method::Explicit(Explicit { atol: -1.0, ..e }),
-            Method::Rk4(_) => unreachable!("skipped"),
+            other => panic!("{}: add its tolerance field to this test", other.name()),
         };
         let err = bad
             .integrate(&model, 0.0, [0.325, 0.0], &[1.0])

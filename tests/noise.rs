@@ -3,6 +3,7 @@
 //! across thread counts, the Fokker–Planck integrator's order and mode convergence, and the
 //! scene's noise block.
 
+use approx::{abs_diff_eq, assert_abs_diff_eq};
 use std::f64::consts::PI;
 use vesicle_ks::analysis::distribution::{self, UNIFORM_WIDTH};
 use vesicle_ks::analysis::ensemble::{self, EnsembleConfig, InitialDistribution};
@@ -92,14 +93,14 @@ fn ensemble_matches_fokker_planck() {
                     .sum::<f64>()
                     / 20.0;
                 assert!(
-                    (dens - avg).abs() < 4.5 * err.max(1e-3),
+                    abs_diff_eq!(dens, avg, epsilon = 4.5 * err.max(1e-3)),
                     "chi {chi} bin {u}: ensemble {dens} +- {err}, FP {avg}"
                 );
             }
             let de = distribution::from_samples(th, 50);
             let df = distribution::from_fourier(st, 100);
             assert!(
-                (de.width - df.width).abs() < 4.0 * de.width_error,
+                abs_diff_eq!(de.width, df.width, epsilon = 4.0 * de.width_error),
                 "chi {chi}: width {} +- {} vs FP {}",
                 de.width,
                 de.width_error,
@@ -120,7 +121,7 @@ fn small_peclet_gives_the_uniform_distribution() {
     assert!(fp.modes >= 2);
     let d = distribution::from_fourier(&st, 100);
     assert!(
-        (d.width - UNIFORM_WIDTH).abs() < 1e-3,
+        abs_diff_eq!(d.width, UNIFORM_WIDTH, epsilon = 1e-3),
         "FP width {}",
         d.width
     );
@@ -137,7 +138,7 @@ fn small_peclet_gives_the_uniform_distribution() {
     .unwrap();
     let de = distribution::from_samples(&ens.theta[0], 50);
     assert!(
-        (de.width - UNIFORM_WIDTH).abs() < 4.0 * de.width_error,
+        abs_diff_eq!(de.width, UNIFORM_WIDTH, epsilon = 4.0 * de.width_error),
         "ensemble width {} +- {}",
         de.width,
         de.width_error
@@ -168,7 +169,7 @@ fn large_peclet_gives_the_deterministic_angle() {
     )
     .unwrap();
     for th in &ens.theta[0] {
-        assert!((th - exact).abs() < 1e-4, "{th} vs {exact}");
+        assert!(abs_diff_eq!(*th, exact, epsilon = 1e-4), "{th} vs {exact}");
     }
 }
 
@@ -248,7 +249,7 @@ fn weak_order_against_fokker_planck() {
         let mean_ref = sums[hs.len()] / nf;
         let se = ((sq_ref / nf - mean_ref * mean_ref) / nf).sqrt();
         assert!(
-            (mean_ref - exact).abs() < 4.0 * se + 1e-4,
+            abs_diff_eq!(mean_ref, exact, epsilon = 4.0 * se + 1e-4),
             "{}: reference mean {mean_ref} +- {se} vs FP {exact}",
             method.name()
         );
@@ -281,7 +282,7 @@ fn weak_order_against_fokker_planck() {
             .unwrap()
             .weak_order;
         assert!(
-            (slope - order).abs() < 0.3,
+            abs_diff_eq!(slope, order, epsilon = 0.3),
             "{}: weak slope {slope} (declared {order}), d(h) = {diffs:?}",
             method.name()
         );
@@ -316,7 +317,10 @@ fn fokker_planck_integrator_has_order_four() {
         })
         .collect();
     let slope = (errs[0] / errs[3]).ln() / (hs[0] / hs[3]).ln();
-    assert!((slope - 4.0).abs() < 0.3, "slope {slope}, errors {errs:?}");
+    assert!(
+        abs_diff_eq!(slope, 4.0, epsilon = 0.3),
+        "slope {slope}, errors {errs:?}"
+    );
 }
 
 /// Mode convergence: the width from the rule's K = modes_for(chi) agrees with 2K to 1e-9
@@ -333,7 +337,7 @@ fn fokker_planck_modes_are_converged() {
     let (w1, tail) = width(k);
     let (w2, _) = width(2 * k);
     assert!(tail < 1e-10, "tail {tail}");
-    assert!((w1 - w2).abs() < 1e-9, "{w1} vs {w2}");
+    assert!(abs_diff_eq!(w1, w2, epsilon = 1e-9), "{w1} vs {w2}");
 }
 
 const SCENE: &str = r#"{"vesicle": {"reduced_volume": 0.9, "eta_in": 1.0, "shape": "rigid"},
@@ -352,7 +356,7 @@ fn scene_noise_block() {
         scene(r#", "noise": {"peclet": 100, "trajectories": 10, "seed": 3, "initial": "point"}"#)
             .unwrap();
     let setup = ok.noise_setup().unwrap();
-    assert!((setup.problem.diffusion - 0.01).abs() < 1e-15);
+    assert_abs_diff_eq!(setup.problem.diffusion, 0.01, epsilon = 1e-15);
     assert_eq!(setup.ensemble.initial, InitialDistribution::Point(0.0));
     assert!(
         ok.run().is_err(),

@@ -3,6 +3,7 @@
 //! nothing from the kernel but its traits) and gets the stroboscopic map, its fixed point and
 //! its Floquet multiplier, checked against closed forms.
 
+use approx::abs_diff_eq;
 use std::f64::consts::PI;
 use vesicle_ks::analysis::fixed_points::{newton, NewtonOptions};
 use vesicle_ks::analysis::strobe::StroboscopicMap;
@@ -101,7 +102,7 @@ fn a_downstream_integrator_and_model_plug_into_the_stroboscopic_analyses() {
     let integrator = Midpoint { dt: 1e-3 };
     let map = StroboscopicMap::new(&model, &integrator).expect("the shear is periodic");
     assert!(
-        (map.period - 1.0 / f).abs() < 1e-15,
+        abs_diff_eq!(map.period, 1.0 / f, epsilon = 1e-15),
         "period from the model's shear"
     );
 
@@ -113,12 +114,12 @@ fn a_downstream_integrator_and_model_plug_into_the_stroboscopic_analyses() {
         .expect("Newton converges on an affine map");
     let theta = fp.theta_over_pi * PI;
     assert!(
-        (theta - theta_star).abs() < 1e-6,
+        abs_diff_eq!(theta, theta_star, epsilon = 1e-6),
         "theta* = {theta}, closed form {theta_star}"
     );
     assert!(fp.stable);
     assert!(
-        (fp.multipliers[0] - lambda).abs() < 1e-6 * lambda,
+        abs_diff_eq!(fp.multipliers[0], lambda, epsilon = 1e-6 * lambda),
         "multiplier {} vs e^(-kT) = {lambda}",
         fp.multipliers[0]
     );

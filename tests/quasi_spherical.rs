@@ -5,6 +5,7 @@
 //! be established, see the module's documentation), so no limit of those theories is tested
 //! here; these tests pin the mapping the paper uses to draw Fig. 2a.
 
+use approx::{abs_diff_eq, assert_abs_diff_eq};
 use std::f64::consts::PI;
 use vesicle_ks::error::SceneError;
 use vesicle_ks::model::quasi_spherical::{
@@ -25,7 +26,7 @@ fn excess_area_matches_the_papers_printed_conversions() {
     for (delta, printed) in [(0.2, 0.98), (2.2, 0.79), (1.8, 0.82)] {
         let v = reduced_volume_of_excess_area(delta);
         assert!(
-            (v - printed).abs() <= 0.005,
+            abs_diff_eq!(v, printed, epsilon = 0.005),
             "Delta_S = {delta}: V* = {v}, printed {printed}"
         );
     }
@@ -40,7 +41,10 @@ fn excess_area_inverts() {
     for k in 0..=49 {
         let delta = 0.1 + 0.1 * k as f64;
         let back = excess_area(reduced_volume_of_excess_area(delta));
-        assert!((back - delta).abs() <= 1e-12 * delta, "{delta} -> {back}");
+        assert!(
+            abs_diff_eq!(back, delta, epsilon = 1e-12 * delta),
+            "{delta} -> {back}"
+        );
     }
     // and the sphere has none
     assert_eq!(excess_area(1.0), 0.0);
@@ -57,11 +61,14 @@ fn lambda_combines_the_viscosities_as_printed() {
         for (ei, em) in [(1.0, 0.0), (5.3, 0.0), (1.0, 2.9), (10.0, 10.0)] {
             let a = LebedevParameters::lambda(d, visc(ei + 16.0 * 0.25, em));
             let b = LebedevParameters::lambda(d, visc(ei, em + 23.0 * 0.25));
-            assert!((a - b).abs() <= 1e-13 * a, "V* {v_star}: {a} vs {b}");
+            assert!(
+                abs_diff_eq!(a, b, epsilon = 1e-13 * a),
+                "V* {v_star}: {a} vs {b}"
+            );
         }
         let l1 = LebedevParameters::lambda(d, visc(1.0, 0.0));
         let want = (3.0 * d / (10.0 * PI)).sqrt() * 55.0 / 24.0;
-        assert!((l1 - want).abs() <= 1e-13 * want);
+        assert_abs_diff_eq!(l1, want, epsilon = 1e-13 * want);
     }
 }
 
@@ -73,9 +80,13 @@ fn s_and_shear_rate_invert() {
         for s in [0.1, 3f64.sqrt(), 10.0, 20.0] {
             let g = LebedevParameters::shear_rate_of(s, v_star);
             let p = LebedevParameters::new(v_star, visc(1.0, 0.0), g).unwrap();
-            assert!((p.s - s).abs() <= 1e-13 * s, "V* {v_star}, S {s}: {}", p.s);
+            assert!(
+                abs_diff_eq!(p.s, s, epsilon = 1e-13 * s),
+                "V* {v_star}, S {s}: {}",
+                p.s
+            );
             let direct = 7.0 * PI / (3.0 * 3f64.sqrt()) * g * v_star / excess_area(v_star);
-            assert!((p.s - direct).abs() <= 1e-13 * s);
+            assert_abs_diff_eq!(p.s, direct, epsilon = 1e-13 * s);
         }
     }
 }

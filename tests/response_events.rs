@@ -2,6 +2,7 @@
 //! DOP853) against an independent path: the same cycle stepped onto 4000 samples per period by
 //! diffsol's TSIT45 (no dense output) and refined by a parabola.
 
+use approx::abs_diff_eq;
 use vesicle_ks::analysis::attractors::ConvergenceOptions;
 use vesicle_ks::analysis::fold::deformable;
 use vesicle_ks::analysis::response::{measure, CycleMeasures, ExtremaBy, MeasureStatus, Window};
@@ -57,7 +58,7 @@ fn extremum_events_agree_with_fine_samples() {
         ];
         for (name, a, b, budget) in pairs {
             assert!(
-                (a - b).abs() <= budget,
+                abs_diff_eq!(a, b, epsilon = budget),
                 "{window:?} {name}: events {a} vs samples {b} (budget {budget:e})"
             );
         }

@@ -2,6 +2,7 @@
 //! fraction against Eq. (4) as printed, and the fit's `f2` without its negligible `exp` bit
 //! for bit.
 
+use approx::abs_diff_eq;
 use vesicle_ks::model::geometry::EllipsoidFamily;
 use vesicle_ks::model::{
     tumbling_factor, tumbling_value, PaperFitV09, ShapeFunctions, Viscosities,
@@ -39,7 +40,7 @@ fn tumbling_value_matches_eq4_to_round_off() {
                 let old = tumbling_factor(&PaperFitV09, v, a).value;
                 let new = tumbling_value(&PaperFitV09, v, a);
                 assert!(
-                    (old - new).abs() <= 10.0 * f64::EPSILON * old.abs(),
+                    abs_diff_eq!(old, new, epsilon = 10.0 * f64::EPSILON * old.abs()),
                     "fit, eta_in {eta_in}, alpha {a}: {old:e} vs {new:e}"
                 );
             }
@@ -47,7 +48,7 @@ fn tumbling_value_matches_eq4_to_round_off() {
             let old = tumbling_factor(&family, v, a).value;
             let new = tumbling_value(&family, v, a);
             assert!(
-                (old - new).abs() <= 10.0 * f64::EPSILON * old.abs(),
+                abs_diff_eq!(old, new, epsilon = 10.0 * f64::EPSILON * old.abs()),
                 "family, eta ({eta_in}, {eta_mb}), alpha {a}: {old:e} vs {new:e}"
             );
         }

@@ -1,6 +1,7 @@
 //! A validated [`Scene`] is immutable: changes go through `with_times` / `with_output`,
 //! which check what they change by the schema's own rules and leave the original as it was.
 
+use approx::assert_abs_diff_eq;
 use vesicle_ks::error::SceneError;
 use vesicle_ks::scene::{OutputMode, Scene, SceneFile};
 
@@ -46,7 +47,11 @@ fn with_times_samples_exactly_there_and_keeps_the_spec() {
     // a global error below (number of steps) x rtol |y|, with |y| <= 1 and well under 100
     // steps of DOP853 at rtol 1e-8 over 10 time units, so they agree to 1e-6.
     let full = s.run().unwrap();
-    assert!((traj.samples.theta()[2] - full.samples.theta()[3]).abs() < 1e-6);
+    assert_abs_diff_eq!(
+        traj.samples.theta()[2],
+        full.samples.theta()[3],
+        epsilon = 1e-6
+    );
 }
 
 #[test]

@@ -3,23 +3,13 @@
 //! DOP853 in `tests/kernel.rs`), and the adaptive runs agree with DOP853 within the budget
 //! their tolerances imply.
 
+mod common;
+use common::tt_model;
 use vesicle_ks::integrate::convergence_order as slope;
 use vesicle_ks::integrate::explicit::{fixed_steps, EmbeddedPair, Tableau};
 use vesicle_ks::integrate::verner7::{self, Verner7};
 use vesicle_ks::integrate::verner9::{self, Verner9};
 use vesicle_ks::integrate::{Explicit, Integrator, Pair};
-use vesicle_ks::model::{Deformable, PaperFitV09, ShearProtocol, Viscosities};
-
-fn tt_model() -> Deformable<PaperFitV09> {
-    Deformable::new(
-        PaperFitV09,
-        Viscosities {
-            eta_in: 1.0,
-            eta_mb: 0.0,
-        },
-        ShearProtocol::oscillatory(1.0, 0.1),
-    )
-}
 
 /// Every condition holds to round-off. Budget: each coefficient is its exact value rounded
 /// once to f64 (relative error eps/2) and each condition is a sum of at most S products of

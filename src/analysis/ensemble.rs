@@ -15,6 +15,7 @@ use std::time::Instant;
 /// The initial distribution of the angle.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum InitialDistribution {
     /// Uniform on `[-pi/2, pi/2)`.
     Uniform,

@@ -125,6 +125,7 @@ impl FixedPoint {
 
 /// Why Newton's method did not converge.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum NewtonFailure {
     /// The iteration cap was reached.
     NoConvergence {

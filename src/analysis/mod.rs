@@ -20,7 +20,7 @@ pub mod response;
 pub mod steady;
 pub mod strobe;
 
-use crate::integrate::{Explicit, Method, Pair};
+use crate::integrate::Method;
 
 /// The analyses' default integrator: our DOP853 (Hairer's 8(5,3) pair) at `rtol = 1e-10`,
 /// `atol = 1e-12`.
@@ -32,5 +32,5 @@ use crate::integrate::{Explicit, Method, Pair};
 /// RK4 at `dt = 5e-4` to below `1e-8` (checked in `tests/analysis.rs`), far below every
 /// tolerance of the analyses (`>= 1e-7`).
 pub fn default_method() -> Method {
-    Method::Explicit(Explicit::new(Pair::Dop853, 1e-10, 1e-12))
+    crate::integrate::registry::analysis()
 }

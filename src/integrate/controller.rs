@@ -42,6 +42,7 @@ use serde::{Deserialize, Serialize};
 /// Which step-size controller an explicit pair uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum Controller {
     /// The elementary (integral) controller `h err^(-1/k)`, Hairer's DOP853 defaults: the
     /// controller before issue 17, kept for side-by-side comparison.

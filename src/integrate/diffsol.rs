@@ -38,6 +38,7 @@ const DOMAIN_PENALTY: f64 = 1e150;
 /// The diffsol scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum Scheme {
     /// Variable-order BDF.
     Bdf,

@@ -46,6 +46,7 @@ pub enum Direction {
 
 /// An event function.
 #[derive(Debug, Clone, Copy)]
+#[non_exhaustive]
 pub enum EventKind {
     /// `theta = angle (mod pi)`; direction = theta's.
     ThetaCrossing {

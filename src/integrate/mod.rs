@@ -139,6 +139,7 @@ pub const DEFAULT_MAX_STEPS: u64 = 200_000_000;
 
 /// A configured integrator, selected by name (see [`METHODS`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum Method {
     /// Classical fixed-step RK4.
     Rk4(rk4::Rk4),
@@ -151,6 +152,7 @@ pub enum Method {
 /// Our own embedded explicit pairs (see [`explicit`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum Pair {
     /// Dormand–Prince 8(5,3).
     Dop853,

@@ -103,6 +103,18 @@ impl Method {
     }
 }
 
+/// Name of the integrator the analyses use unless told otherwise
+/// ([`crate::analysis::default_method`], which says why).
+pub const ANALYSIS_METHOD: &str = "dop853";
+
+/// The tolerances of [`ANALYSIS_METHOD`] in the analyses.
+pub const ANALYSIS_TOLERANCES: Tolerances = Tolerances::new(1e-10, 1e-12);
+
+/// [`ANALYSIS_METHOD`] at [`ANALYSIS_TOLERANCES`].
+pub fn analysis() -> Method {
+    adaptive(ANALYSIS_METHOD, ANALYSIS_TOLERANCES).expect("dop853 is one of our pairs")
+}
+
 /// Every integrator of [`METHODS`], in registry order: the fixed-step ones with step `dt`,
 /// the adaptive ones at `tol` (default step bound and controller).
 pub fn all(tol: Tolerances, dt: f64) -> Vec<Method> {

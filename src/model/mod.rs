@@ -128,6 +128,7 @@ pub fn tumbling_value<S: ShapeFunctions + ?Sized>(shape: &S, v: Viscosities, alp
 
 /// Why a state is outside the model's domain.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[non_exhaustive]
 pub enum DomainViolation {
     /// `alpha <= 0`: the vesicle reached or crossed the sphere, where `B ~ 1/alpha` is singular
     /// and `theta` is undefined.
@@ -281,6 +282,7 @@ impl<S: ShapeFunctions> VectorField<2> for Deformable<S> {
 /// Which fixed-shape limit a [`FixedShape`] model is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum FixedShapeKind {
     /// KS vesicle frozen at its rest shape: `B = B(alpha_0; eta_in, eta_mb)`.
     Rigid,

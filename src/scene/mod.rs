@@ -18,7 +18,7 @@ pub mod work;
 
 pub use noise::{InitialKind, NoiseSetup, NoiseSpec};
 
-pub use registry::{ModelInfo, ModelVisitor, ShapeKind, MODELS};
+pub use registry::{ModelInfo, ShapeKind, MODELS};
 
 use crate::error::{IntegrateError, SceneError};
 use crate::integrate::{Direction, Event, EventKind, Method, Samples, Solution, Stats};
@@ -58,6 +58,7 @@ pub struct VesicleSpec {
 /// `vesicle.shape_functions`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum ShapeSource {
     /// The paper's fit functions (V* = 0.9 only).
     PaperFit,
@@ -125,6 +126,7 @@ pub struct IntegratorSpec {
 /// How output samples are produced (`"output": {"mode": "exact" | "dense"}`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum OutputMode {
     /// The integrator lands on every sample time (the default; goldens and verify).
     #[default]
@@ -146,6 +148,7 @@ pub struct OutputSpec {
 /// Which built-in event function (`events[].kind`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum EventKindSpec {
     /// theta crosses `angle` (mod pi).
     ThetaCrossing,
@@ -213,6 +216,7 @@ pub struct SceneFile {
 
 /// The model a scene needs, built from its fields.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub enum SceneModel {
     /// Deformable KS with the paper's V* = 0.9 fits.
     Deformable(Deformable<PaperFitV09>),
@@ -220,6 +224,58 @@ pub enum SceneModel {
     DeformableEllipsoid(Deformable<EllipsoidFamily>),
     /// Rigid KS or Jeffery (only theta).
     Fixed(FixedShape),
+}
+
+/// Evaluates `body` with the scene's concrete model and its initial state bound to the
+/// given names: `with_model!(scene, |model, y0| body)`.
+///
+/// `model` is `&M` for the model type `M: VectorField<N>` the scene selects and `y0` is
+/// [`Scene::initial_state`] as `[f64; N]`. The body is compiled once per model type
+/// (monomorphised, like a generic function; a generic closure in effect), and the scene's
+/// model is matched once per call, never per right-hand-side evaluation, so a run costs what
+/// the same code written for one concrete model costs. This is the one way to run generic
+/// code over a scene's model; the body may capture anything in scope.
+///
+/// ```
+/// use vesicle_ks::model::VectorField;
+/// use vesicle_ks::scene::{Scene, SceneFile};
+///
+/// let text = r#"{"vesicle": {"reduced_volume": 0.9, "eta_in": 1.0, "shape": "deformable"},
+///   "flow": {"mean": 1.0, "amplitude": 0.0, "frequency": 0.0},
+///   "initial": {"alpha": 0.3, "theta": 0.1},
+///   "time": {"end": 1.0, "samples": 3},
+///   "integrator": {"method": "rk4", "dt": 0.01}}"#;
+/// let scene = Scene::new(SceneFile::parse(text, "example")?)?;
+/// let (names, dtheta) = vesicle_ks::with_model!(&scene, |model, y0| {
+///     (model.names().to_vec(), *model.rhs(0.0, &y0).last().unwrap())
+/// });
+/// assert_eq!(names, ["alpha", "theta"]);
+/// assert!(dtheta.is_finite());
+/// # Ok::<(), vesicle_ks::Error>(())
+/// ```
+#[macro_export]
+macro_rules! with_model {
+    ($scene:expr, |$model:ident, $y0:pat_param| $body:expr) => {{
+        let scene: &$crate::scene::Scene = $scene;
+        match scene.model() {
+            $crate::scene::SceneModel::Deformable($model) => {
+                let $y0: [f64; 2] = scene.initial_state();
+                $body
+            }
+            $crate::scene::SceneModel::DeformableEllipsoid($model) => {
+                let $y0: [f64; 2] = scene.initial_state();
+                $body
+            }
+            $crate::scene::SceneModel::Fixed($model) => {
+                let $y0: [f64; 1] = scene.initial_state();
+                $body
+            }
+            // `SceneModel` is `#[non_exhaustive]`: outside the kernel a match needs this arm,
+            // though the arms above are every variant of this version.
+            #[allow(unreachable_patterns)]
+            _ => unreachable!("with_model! has an arm for every SceneModel variant"),
+        }
+    }};
 }
 
 /// A validated scene, ready to run.
@@ -479,25 +535,15 @@ impl Scene {
         })
     }
 
-    /// Calls `visitor` with the scene's model (monomorphised) and its initial state.
-    pub fn visit<V: ModelVisitor>(&self, visitor: V) -> V::Output {
-        match &self.model {
-            SceneModel::Deformable(m) => visitor.visit(
-                m,
-                [
-                    self.spec.initial.alpha.unwrap_or(f64::NAN),
-                    self.spec.initial.theta,
-                ],
-            ),
-            SceneModel::DeformableEllipsoid(m) => visitor.visit(
-                m,
-                [
-                    self.spec.initial.alpha.unwrap_or(f64::NAN),
-                    self.spec.initial.theta,
-                ],
-            ),
-            SceneModel::Fixed(m) => visitor.visit(m, [self.spec.initial.theta]),
-        }
+    /// The initial state of the scene's model: `[alpha, theta]` for a deformable vesicle
+    /// (`N = 2`; alpha is NaN if the scene gives none), `[theta]` for a fixed shape (`N = 1`).
+    /// [`with_model!`](crate::with_model) binds it with the model's own `N`.
+    pub fn initial_state<const N: usize>(&self) -> [f64; N] {
+        let (alpha, theta) = (
+            self.spec.initial.alpha.unwrap_or(f64::NAN),
+            self.spec.initial.theta,
+        );
+        std::array::from_fn(|i| if i + 1 == N { theta } else { alpha })
     }
 
     /// Integrates the scene with its integrator: the output times and every `t = n/f`.
@@ -514,40 +560,29 @@ impl Scene {
                 allowed: "absent for a deterministic run (a noisy scene is read by `vesicle distribution`)",
             });
         }
-        struct Run<'a> {
-            scene: &'a Scene,
-            method: &'a Method,
+        let shear = self.spec.shear();
+        if self.output == OutputMode::Exact && self.events.is_empty() {
+            return crate::with_model!(self, |model, y0| run_model(
+                model,
+                y0,
+                method,
+                &self.times,
+                &shear
+            ));
         }
-        impl ModelVisitor for Run<'_> {
-            type Output = Result<Trajectory, IntegrateError>;
-            fn visit<const N: usize, M: VectorField<N>>(
-                self,
-                model: &M,
-                y0: [f64; N],
-            ) -> Self::Output {
-                let shear = self.scene.spec.shear();
-                if self.scene.output == OutputMode::Exact && self.scene.events.is_empty() {
-                    return run_model(model, y0, self.method, &self.scene.times, &shear);
-                }
-                let mut traj = run_model_dense(
-                    model,
-                    y0,
-                    self.method,
-                    &self.scene.times,
-                    &shear,
-                    self.scene.output,
-                    &self.scene.events,
-                )?;
-                for hit in &mut traj.events {
-                    hit.kind = self.scene.spec.events[hit.event].kind;
-                }
-                Ok(traj)
-            }
-        }
-        self.visit(Run {
-            scene: self,
+        let mut traj = crate::with_model!(self, |model, y0| run_model_dense(
+            model,
+            y0,
             method,
-        })
+            &self.times,
+            &shear,
+            self.output,
+            &self.events,
+        ))?;
+        for hit in &mut traj.events {
+            hit.kind = self.spec.events[hit.event].kind;
+        }
+        Ok(traj)
     }
 
     /// `(alpha_max, alpha_rest)` of the scene's own shape functions (the paper's fits or the

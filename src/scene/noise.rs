@@ -26,6 +26,7 @@ pub const MAX_TRAJECTORIES: usize = 100_000_000;
 /// `noise.initial`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum InitialKind {
     /// Uniform on `[-pi/2, pi/2)`.
     #[default]

@@ -1,12 +1,12 @@
 //! The one place that maps names to types: models by `vesicle.shape`, integrators by
 //! `integrator.method` (see [`crate::integrate::METHODS`]). `vesicle list` prints both.
 
-use crate::model::VectorField;
 use serde::{Deserialize, Serialize};
 
 /// `vesicle.shape`: which model a scene needs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum ShapeKind {
     /// Deformable KS: `(alpha, theta)`.
     Deformable,
@@ -64,12 +64,3 @@ pub const MODELS: &[ModelInfo] = &[
         description: "Jeffery's solid ellipsoid (eta_in -> infinity), B = f0 f1 at alpha_0",
     },
 ];
-
-/// A computation generic over the model, called with the concrete (monomorphised) model a
-/// scene selects. This is how analyses run on any scene without dynamic dispatch.
-pub trait ModelVisitor {
-    /// What the computation returns.
-    type Output;
-    /// Runs on `model` from the initial state `y0`.
-    fn visit<const N: usize, M: VectorField<N>>(self, model: &M, y0: [f64; N]) -> Self::Output;
-}

@@ -202,14 +202,8 @@ pub fn scene_run(scene: &super::Scene) -> f64 {
 
 /// [`rates`] of a scene's model at its initial state.
 pub fn scene_rate(scene: &super::Scene) -> Rates {
-    struct Rate(ShearProtocol);
-    impl super::ModelVisitor for Rate {
-        type Output = Rates;
-        fn visit<const N: usize, M: VectorField<N>>(self, model: &M, y0: [f64; N]) -> Rates {
-            rates(model, &y0, &self.0)
-        }
-    }
-    scene.visit(Rate(scene.spec().shear()))
+    let shear = scene.spec().shear();
+    crate::with_model!(scene, |model, y0| rates(model, &y0, &shear))
 }
 
 /// Estimated steps of `n` shear periods of a scene's model with its integrator (the

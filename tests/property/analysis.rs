@@ -1,5 +1,6 @@
 //! Property tests of the analyses.
 
+use approx::abs_diff_eq;
 use proptest::prelude::*;
 use std::f64::consts::PI;
 use vesicle_ks::analysis::attractors::*;
@@ -37,7 +38,7 @@ proptest! {
         let failed: usize = t.failed.iter().map(|x| x.1).sum();
         let total: f64 = t.attractors.iter().map(|a| a.basin_fraction).sum::<f64>()
             + (t.unconverged + failed + t.neutral) as f64 / n as f64;
-        prop_assert!((total - 1.0).abs() < 1e-12, "{}", total);
+        prop_assert!(abs_diff_eq!(total, 1.0, epsilon = 1e-12), "{}", total);
         prop_assert_eq!(t.assignment.len(), n);
     }
 }

@@ -6,6 +6,7 @@
 //! about 1e-10 relative, and near the wall f''' grows like (a_max - a)^(-7/2) ~ 1e7, so we
 //! allow 1e-6 relative to the largest entry of the row (plus 1e-9 absolute).
 
+use approx::abs_diff_eq;
 use proptest::prelude::*;
 use std::f64::consts::PI;
 use vesicle_ks::model::{
@@ -47,8 +48,7 @@ proptest! {
             for row in 0..2 {
                 let fd = (fp[row] - fm[row]) / (2.0 * h);
                 let scale = j[row][0].abs().max(j[row][1].abs());
-                prop_assert!((j[row][col] - fd).abs() <= 1e-6 * scale + 1e-9,
-                    "J[{row}][{col}] = {} vs central difference {fd}", j[row][col]);
+                prop_assert!(abs_diff_eq!(j[row][col], fd, epsilon = 1e-6 * scale + 1e-9), "J[{row}][{col}] = {} vs central difference {fd}", j[row][col]);
             }
         }
     }
@@ -61,7 +61,7 @@ proptest! {
         let h = 1e-6;
         let fd = (m.rhs(t, &[theta + h])[0] - m.rhs(t, &[theta - h])[0]) / (2.0 * h);
         let an = m.jacobian(t, &[theta])[0][0];
-        prop_assert!((an - fd).abs() <= 1e-7 * (1.0 + an.abs()), "{an} vs {fd}");
+        prop_assert!(abs_diff_eq!(an, fd, epsilon = 1e-7 * (1.0 + an.abs())), "{an} vs {fd}");
     }
 
     #[test]
@@ -74,7 +74,7 @@ proptest! {
         // sin/cos of 2 theta + 2 k pi differ from those of 2 theta by rounding of the argument:
         // |2 k pi| eps ~ 1e-14 relative, times the largest coefficient.
         for i in 0..2 {
-            prop_assert!((a[i] - b[i]).abs() <= 1e-12 * (1.0 + a[i].abs()), "{a:?} vs {b:?}");
+            prop_assert!(abs_diff_eq!(a[i], b[i], epsilon = 1e-12 * (1.0 + a[i].abs())), "{a:?} vs {b:?}");
         }
     }
 }

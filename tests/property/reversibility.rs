@@ -10,6 +10,7 @@
 //! The domain is restricted to `c >= 1e-4` (below that, round-off eps/c ~ 1e-12 still holds,
 //! but at c < 1e-16 the return is lost in round-off: that is not a bug).
 
+use approx::abs_diff_eq;
 use proptest::prelude::*;
 use std::f64::consts::PI;
 use vesicle_ks::integrate::rk4::Rk4;
@@ -33,8 +34,7 @@ proptest! {
         let sol = Rk4::new(dt).integrate(&model, 0.0, [theta0], &stops).unwrap();
         let budget = 1e-9 / contraction;
         for (n, y) in sol.y.iter().enumerate() {
-            prop_assert!((y[0] - theta0).abs() <= budget,
-                "period {}: theta = {} vs theta0 = {theta0} (budget {budget:e}, B = {b})", n + 1, y[0]);
+            prop_assert!(abs_diff_eq!(y[0], theta0, epsilon = budget), "period {}: theta = {} vs theta0 = {theta0} (budget {budget:e}, B = {b})", n + 1, y[0]);
         }
     }
 }

@@ -7,6 +7,7 @@
 //! Deformable (eta_in in [0.5, 3], gamma in [0.2, 3]: TT region of Fig. 3a): theta converges to
 //! `0.5 arccos(1/B(alpha_ss))` with the sheared shape alpha_ss (MODEL.md), not alpha_0.
 
+use approx::abs_diff_eq;
 use proptest::prelude::*;
 use vesicle_ks::integrate::diffsol::{Diffsol, Scheme};
 use vesicle_ks::integrate::Integrator;
@@ -25,7 +26,7 @@ proptest! {
         let model = FixedShape::with_b(b, ShearProtocol::steady(gamma));
         let t_end = 40.0 / (gamma * (b * b - 1.0).sqrt()) + 20.0 / gamma;
         let sol = Diffsol::new(Scheme::Tsit45, 1e-11, 1e-13).integrate(&model, 0.0, [theta0], &[t_end]).unwrap();
-        prop_assert!((sol.y[0][0] - theta_tt).abs() < 1e-9, "theta = {} vs {theta_tt}", sol.y[0][0]);
+        prop_assert!(abs_diff_eq!(sol.y[0][0], theta_tt, epsilon = 1e-9), "theta = {} vs {theta_tt}", sol.y[0][0]);
     }
 
     #[test]
@@ -35,7 +36,7 @@ proptest! {
         let sol = Diffsol::new(Scheme::Tsit45, 1e-11, 1e-13).integrate(&model, 0.0, y0, &[400.0 / gamma + 100.0]).unwrap();
         let [alpha, theta] = sol.y[0];
         let expected = tank_treading_angle(model.tumbling_factor(alpha)).unwrap();
-        prop_assert!((theta - expected).abs() < 1e-8, "theta = {theta} vs 0.5 acos(1/B(alpha_ss)) = {expected}");
+        prop_assert!(abs_diff_eq!(theta, expected, epsilon = 1e-8), "theta = {theta} vs 0.5 acos(1/B(alpha_ss)) = {expected}");
         // And it is a fixed point: both rates vanish.
         let v = model.rhs(0.0, &[alpha, theta]);
         prop_assert!(v[0].abs() < 1e-8 && v[1].abs() < 1e-8, "rhs at the end = {v:?}");

@@ -11,6 +11,7 @@
 //! converging is a failure). With a contraction r <= 0.9 per period the distance to the cycle
 //! is then below 1e-10 r/(1 - r) <= 1e-9; tsit45 at rtol 1e-12 adds < 1e-9. We allow 1e-7.
 
+use approx::abs_diff_eq;
 use proptest::prelude::*;
 use vesicle_ks::integrate::diffsol::{Diffsol, Scheme};
 use vesicle_ks::integrate::Integrator;
@@ -42,8 +43,8 @@ proptest! {
         let sol = solver.integrate(&model, t_start, y, &stops).unwrap();
         for k in 0..16 {
             let (a, b) = (sol.y[k], sol.y[k + 16]);
-            prop_assert!((a[0] - b[0]).abs() < 1e-7, "alpha at phase {}/32: {} vs {}", k + 1, a[0], b[0]);
-            prop_assert!((a[1] + b[1]).abs() < 1e-7, "theta at phase {}/32: {} vs {}", k + 1, a[1], b[1]);
+            prop_assert!(abs_diff_eq!(a[0], b[0], epsilon = 1e-7), "alpha at phase {}/32: {} vs {}", k + 1, a[0], b[0]);
+            prop_assert!(abs_diff_eq!(a[1], -b[1], epsilon = 1e-7), "theta at phase {}/32: {} vs {}", k + 1, a[1], b[1]);
         }
     }
 }

@@ -38,5 +38,6 @@ pub fn integrator_doc(method: &Method) -> serde_json::Value {
         Method::Explicit(m) => {
             serde_json::json!({"method": m.pair, "rtol": m.rtol, "atol": m.atol, "max_steps": m.max_steps})
         }
+        other => serde_json::json!({"method": other.name(), "tolerances": other.tolerances()}),
     }
 }

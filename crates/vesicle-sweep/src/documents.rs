@@ -19,8 +19,8 @@ use vesicle_ks::analysis::strobe::StroboscopicMap;
 use vesicle_ks::analysis::{default_method, steady};
 use vesicle_ks::analysis::{distribution as dist, fokker_planck};
 use vesicle_ks::error::{IntegrateError, SceneError};
-use vesicle_ks::model::{EllipsoidFamily, PaperFitV09, VectorField, Viscosities};
-use vesicle_ks::scene::{ModelVisitor, Scene};
+use vesicle_ks::model::{EllipsoidFamily, PaperFitV09, Viscosities};
+use vesicle_ks::scene::Scene;
 use vesicle_ks::settings::{ETA_IN, STEADY_SHEAR};
 
 /// Version of the JSON documents (the `schema_version` field the CLI writes).
@@ -201,47 +201,34 @@ enum Starts {
 
 /// The attractor table ([`find_attractors`]) of the scene's stroboscopic map from `starts`.
 fn attractor_table(scene: &Scene, starts: Starts, opts: &AttractorOptions) -> Value {
-    struct V<'a> {
-        scene: &'a Scene,
-        starts: Starts,
-        opts: &'a AttractorOptions,
-    }
-    impl ModelVisitor for V<'_> {
-        type Output = Value;
-        fn visit<const N: usize, M: VectorField<N>>(self, model: &M, y0: [f64; N]) -> Value {
-            let map = StroboscopicMap::new(model, self.scene.method()).expect("checked periodic");
-            let init: Vec<(f64, [f64; N])> = match self.starts {
-                Starts::Angles { n, alpha } => initial_angles(n)
-                    .into_iter()
-                    .map(|x| {
-                        (
-                            x,
-                            initial_state::<N>(map.theta_idx, alpha, x * std::f64::consts::PI),
-                        )
-                    })
-                    .collect(),
-                Starts::SceneInitial => {
-                    vec![(y0[map.theta_idx] / std::f64::consts::PI, y0)]
-                }
-            };
-            let shear = self.scene.spec().shear();
-            // A bar for a search over many starts (a sweep point has one start; the sweep
-            // shows its own bar).
-            let table = if init.len() == 1 {
-                find_attractors(&map, &shear, &init, self.opts, &|| {})
-            } else {
-                let pb = progress(init.len() as u64, "attractors");
-                let table = find_attractors(&map, &shear, &init, self.opts, &|| pb.inc(1));
-                pb.finish_and_clear();
-                table
-            };
-            serde_json::to_value(table).expect("serialisable")
-        }
-    }
-    scene.visit(V {
-        scene,
-        starts,
-        opts,
+    let shear = scene.spec().shear();
+    vesicle_ks::with_model!(scene, |model, y0| {
+        let map = StroboscopicMap::new(model, scene.method()).expect("checked periodic");
+        let init: Vec<(f64, _)> = match starts {
+            Starts::Angles { n, alpha } => initial_angles(n)
+                .into_iter()
+                .map(|x| {
+                    (
+                        x,
+                        initial_state(map.theta_idx, alpha, x * std::f64::consts::PI),
+                    )
+                })
+                .collect(),
+            Starts::SceneInitial => {
+                vec![(y0[map.theta_idx] / std::f64::consts::PI, y0)]
+            }
+        };
+        // A bar for a search over many starts (a sweep point has one start; the sweep
+        // shows its own bar).
+        let table = if init.len() == 1 {
+            find_attractors(&map, &shear, &init, opts, &|| {})
+        } else {
+            let pb = progress(init.len() as u64, "attractors");
+            let table = find_attractors(&map, &shear, &init, opts, &|| pb.inc(1));
+            pb.finish_and_clear();
+            table
+        };
+        serde_json::to_value(table).expect("serialisable")
     })
 }
 
@@ -299,22 +286,14 @@ pub fn strobe_fixed_points(scene: &Scene, seeds: usize) -> Result<Value, DocErro
         seeds_theta: seeds,
         ..SearchOptions::default()
     };
-    struct V<'a> {
-        scene: &'a Scene,
-        opts: SearchOptions,
-    }
-    impl ModelVisitor for V<'_> {
-        type Output = Value;
-        fn visit<const N: usize, M: VectorField<N>>(self, model: &M, _y0: [f64; N]) -> Value {
-            let map = StroboscopicMap::new(model, self.scene.method()).expect("checked periodic");
-            // Seeds and Newton bounds from the scene's own shape functions.
-            let (alpha_max, rest) = self.scene.shape_bounds().unwrap_or((1.0, f64::NAN));
-            let alpha0 = self.scene.spec().initial.alpha.unwrap_or(rest);
-            let fps = find_fixed_points(&map, alpha0, (1e-6, alpha_max - 1e-6), &self.opts);
-            json!({ "fixed_points": fps })
-        }
-    }
-    let mut doc = scene.visit(V { scene, opts });
+    let mut doc = vesicle_ks::with_model!(scene, |model, _y0| {
+        let map = StroboscopicMap::new(model, scene.method()).expect("checked periodic");
+        // Seeds and Newton bounds from the scene's own shape functions.
+        let (alpha_max, rest) = scene.shape_bounds().unwrap_or((1.0, f64::NAN));
+        let alpha0 = scene.spec().initial.alpha.unwrap_or(rest);
+        let fps = find_fixed_points(&map, alpha0, (1e-6, alpha_max - 1e-6), &opts);
+        json!({ "fixed_points": fps })
+    });
     if let Some(obj) = doc.as_object_mut() {
         obj.insert(
             "newton".into(),
@@ -332,22 +311,9 @@ pub fn rotation_number(scene: &Scene, transient: usize, periods: usize) -> Resul
         return Err(invalid("invalid --periods / --transient-periods: allowed 1 <= periods <= 1e7, transient <= 1e7".into()));
     }
     require_periodic(scene)?;
-    struct V<'a> {
-        scene: &'a Scene,
-        transient: usize,
-        periods: usize,
-    }
-    impl ModelVisitor for V<'_> {
-        type Output = Result<f64, IntegrateError>;
-        fn visit<const N: usize, M: VectorField<N>>(self, model: &M, y0: [f64; N]) -> Self::Output {
-            let map = StroboscopicMap::new(model, self.scene.method()).expect("checked periodic");
-            mean_shear::rotation_number(&map, y0, self.transient, self.periods)
-        }
-    }
-    let rho = scene.visit(V {
-        scene,
-        transient,
-        periods,
+    let rho = vesicle_ks::with_model!(scene, |model, y0| {
+        let map = StroboscopicMap::new(model, scene.method()).expect("checked periodic");
+        mean_shear::rotation_number(&map, y0, transient, periods)
     })?;
     let doc = json!({
         "rotation_number": rho,
@@ -484,6 +450,11 @@ pub fn distribution(
             let theta0 = match setup.ensemble.initial {
                 InitialDistribution::Uniform => None,
                 InitialDistribution::Point(t0) => Some(t0),
+                _ => {
+                    return Err(invalid(
+                        "this initial distribution has no Fokker-Planck counterpart: use the ensemble method".into(),
+                    ))
+                }
             };
             let start = std::time::Instant::now();
             let (states, stats) = fokker_planck::evolve_converged(

@@ -70,6 +70,7 @@ pub trait SdeIntegrator: Sync {
 /// A configured SDE method, selected by name (see [`SDE_METHODS`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum SdeMethod {
     /// Euler–Maruyama.
     EulerMaruyama,

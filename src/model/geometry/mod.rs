@@ -72,6 +72,7 @@ pub use functions::EllipsoidFamily;
 
 /// Why a geometry computation failed.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum GeometryError {
     /// The reduced volume is outside the supported range.
     ReducedVolumeOutOfRange {

@@ -11,9 +11,11 @@ pub mod noise;
 
 use serde::Serialize;
 use std::time::Instant;
+use vesicle_ks::analysis::attractors::initial_state;
+use vesicle_ks::analysis::strobe::theta_index;
 use vesicle_ks::integrate::{Ladder, Method};
 use vesicle_ks::model::VectorField;
-use vesicle_ks::scene::{ModelVisitor, Scene, Trajectory};
+use vesicle_ks::scene::{Scene, Trajectory};
 use vesicle_ks::Samples;
 use vesicle_plot::{Figure, Panel, Series};
 
@@ -143,46 +145,30 @@ fn fill(row: &mut Row, reference: &Reference, traj: &Trajectory, wmin: f64, wmed
 /// Cost of one RHS evaluation of a scene's model in seconds, measured on the states of a
 /// trajectory (so branches and magnitudes are realistic), best of 5 passes.
 pub fn rhs_cost(scene: &Scene, traj: &Trajectory) -> f64 {
-    struct Cost<'a>(&'a Trajectory);
-    impl ModelVisitor for Cost<'_> {
-        type Output = f64;
-        fn visit<const N: usize, M: VectorField<N>>(self, model: &M, _y0: [f64; N]) -> f64 {
-            let states: Vec<(f64, [f64; N])> = self
-                .0
-                .samples
-                .t()
-                .iter()
-                .zip(self.0.samples.alpha().iter().zip(self.0.samples.theta()))
-                .map(|(&t, (&a, &th))| {
-                    (
-                        t,
-                        if N == 2 {
-                            std::array::from_fn(|i| if i == 0 { a } else { th })
-                        } else {
-                            [th; N]
-                        },
-                    )
-                })
-                .collect();
-            let reps = 200_000 / states.len().max(1) + 1;
-            let mut best = f64::INFINITY;
-            for _ in 0..5 {
-                let start = Instant::now();
-                let mut acc = 0.0;
-                for _ in 0..reps {
-                    for (t, y) in &states {
-                        acc += std::hint::black_box(
-                            model.rhs(std::hint::black_box(*t), std::hint::black_box(y)),
-                        )[0];
-                    }
+    vesicle_ks::with_model!(scene, |model, _y0| {
+        let ti = theta_index(model);
+        let states: Vec<(f64, _)> = traj
+            .samples
+            .iter()
+            .map(|(t, a, th)| (t, initial_state(ti, a, th)))
+            .collect();
+        let reps = 200_000 / states.len().max(1) + 1;
+        let mut best = f64::INFINITY;
+        for _ in 0..5 {
+            let start = Instant::now();
+            let mut acc = 0.0;
+            for _ in 0..reps {
+                for (t, y) in &states {
+                    acc += std::hint::black_box(
+                        model.rhs(std::hint::black_box(*t), std::hint::black_box(y)),
+                    )[0];
                 }
-                std::hint::black_box(acc);
-                best = best.min(start.elapsed().as_secs_f64() / (reps * states.len()) as f64);
             }
-            best
+            std::hint::black_box(acc);
+            best = best.min(start.elapsed().as_secs_f64() / (reps * states.len()) as f64);
         }
-    }
-    scene.visit(Cost(traj))
+        best
+    })
 }
 
 /// The fastest configuration of `library` on `scene` reaching `target` (by minimum wall time).

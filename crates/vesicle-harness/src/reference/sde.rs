@@ -60,11 +60,13 @@ impl SdePath {
     }
 }
 
-/// The diffrax solver implementing the same recursion as `method`.
-pub fn diffrax_solver(method: SdeMethod) -> &'static str {
+/// The diffrax solver implementing the same recursion as `method`; `None` for a method
+/// with no counterpart there.
+pub fn diffrax_solver(method: SdeMethod) -> Option<&'static str> {
     match method {
-        SdeMethod::EulerMaruyama => "Euler",
-        SdeMethod::Heun => "Heun",
+        SdeMethod::EulerMaruyama => Some("Euler"),
+        SdeMethod::Heun => Some("Heun"),
+        _ => None,
     }
 }
 
@@ -83,7 +85,10 @@ pub fn solve_sde_path(
     diffusion: f64,
 ) -> Result<SdePath, ReferenceError> {
     check_environment()?;
-    let solver = diffrax_solver(method);
+    let solver = diffrax_solver(method).ok_or_else(|| ReferenceError::Regeneration {
+        scene: scene_label.into(),
+        message: format!("{method:?} has no diffrax counterpart to cross-check it with"),
+    })?;
     let scene_json = serde_json::to_string(scene).expect("scenes serialise");
     let fail = |message: String| ReferenceError::Python {
         script: SCRIPT.into(),

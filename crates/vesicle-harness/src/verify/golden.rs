@@ -100,6 +100,29 @@ pub struct Golden {
     pub strobe: Samples,
 }
 
+/// Why a golden file's error budget cannot be derived from its provenance
+/// ([`Golden::reference_budget`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum BudgetError {
+    /// A solve was not run at the reference tolerances.
+    #[error("{solver} solved at rtol {rtol:e}, atol {atol:e}: golden references are solved at rtol {ref_rtol:e}, atol {ref_atol:e}", ref_rtol = REFERENCE_RTOL, ref_atol = REFERENCE_ATOL)]
+    Tolerances {
+        /// `reference` or `cross_check`.
+        solver: &'static str,
+        /// Its relative tolerance.
+        rtol: f64,
+        /// Its absolute tolerance.
+        atol: f64,
+    },
+    /// A solve's statistics have no step count.
+    #[error("{solver}.stats has no step count: cannot derive the budget")]
+    NoStepCount {
+        /// `reference` or `cross_check`.
+        solver: &'static str,
+    },
+}
+
 /// A golden file is missing, unreadable, corrupt or stale.
 #[derive(Debug, Clone, thiserror::Error, PartialEq)]
 #[error("golden file {path}: {message}")]
@@ -195,7 +218,7 @@ impl Golden {
         if let Some(v) = all.into_iter().find(|v| !v.is_finite()) {
             return Err(err(format!("non-finite value {v}")));
         }
-        let bound = g.reference_budget().map_err(&err)?;
+        let bound = g.reference_budget().map_err(|e| err(e.to_string()))?;
         let a = &g.agreement;
         let consistent = (a.bound - bound).abs() <= 1e-12 * bound;
         if !(consistent && a.max_abs_alpha <= bound && a.max_abs_theta <= bound) {
@@ -223,25 +246,24 @@ impl Golden {
     /// over both solves' recorded step counts, at the recorded tolerances, which must be
     /// [`REFERENCE_RTOL`] and [`REFERENCE_ATOL`] (looser references cannot vouch for the
     /// integrators verify checks at rtol 1e-8).
-    pub fn reference_budget(&self) -> Result<f64, String> {
+    pub fn reference_budget(&self) -> Result<f64, BudgetError> {
         let mut steps = 0u64;
-        for (what, r) in [
+        for (solver, r) in [
             ("reference", &self.reference),
             ("cross_check", &self.cross_check),
         ] {
             if r.rtol != REFERENCE_RTOL || r.atol != REFERENCE_ATOL {
-                return Err(format!(
-                    "{what} solved at rtol {:e}, atol {:e}: golden references are solved at rtol {REFERENCE_RTOL:e}, atol {REFERENCE_ATOL:e}",
-                    r.rtol, r.atol
-                ));
+                return Err(BudgetError::Tolerances {
+                    solver,
+                    rtol: r.rtol,
+                    atol: r.atol,
+                });
             }
             let n = r
                 .stats
                 .get("steps")
                 .and_then(|v| v.as_u64())
-                .ok_or_else(|| {
-                    format!("{what}.stats has no step count: cannot derive the budget")
-                })?;
+                .ok_or(BudgetError::NoStepCount { solver })?;
             steps = steps.saturating_add(n);
         }
         Ok(reference_bound(

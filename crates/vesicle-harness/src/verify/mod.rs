@@ -25,6 +25,7 @@ use golden::{Golden, GoldenError};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::path::Path;
+use vesicle_ks::error::IntegrateError;
 use vesicle_ks::integrate::rk4::Rk4;
 use vesicle_ks::integrate::{Ladder, Method};
 use vesicle_ks::scene::{OutputMode, Scene, SceneFile, Trajectory};
@@ -135,11 +136,8 @@ pub fn verify_row(scene: &Scene, golden: &Golden, method: &Method) -> Row {
             return row;
         }
     };
-    let own = match method {
-        Method::Adaptive(_) | Method::Explicit(_) => {
-            let (rtol, atol) = method
-                .tolerances()
-                .expect("adaptive methods have tolerances");
+    let own = match (method, method.tolerances()) {
+        (Method::Adaptive(_) | Method::Explicit(_), Some((rtol, atol))) => {
             let scale = golden
                 .samples
                 .theta()
@@ -153,7 +151,7 @@ pub fn verify_row(scene: &Scene, golden: &Golden, method: &Method) -> Row {
             };
             Ok(traj.stats.accumulated_tolerance(rtol, atol, scale) + interpolant)
         }
-        Method::Rk4(rk) => scene
+        (Method::Rk4(rk), _) => scene
             .run_with(&Method::Rk4(Rk4 {
                 dt: rk.dt / 2.0,
                 ..*rk
@@ -165,6 +163,12 @@ pub fn verify_row(scene: &Scene, golden: &Golden, method: &Method) -> Row {
                 );
                 2.0 * 16.0 / 15.0 * da.max(dt) + 1e-12
             }),
+        (other, _) => Err(IntegrateError::InvalidSetting {
+            field: "integrator",
+            value: other.name().into(),
+            allowed:
+                "a method verify can budget: rk4 (step halving) or an adaptive one (its tolerances)",
+        }),
     };
     row.steps = traj.stats.steps;
     row.rhs_evals = traj.stats.rhs_evals;
