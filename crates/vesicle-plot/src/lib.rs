@@ -94,6 +94,11 @@ pub struct Panel {
     pub log_x: bool,
     /// Logarithmic y axis.
     pub log_y: bool,
+    /// Notes on the panel (why a point or curve is missing, what a colour means): always in
+    /// the JSON; drawn in the plotting area only when the panel has no data to cover, so an
+    /// empty panel says why it is empty.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
 }
 
 impl Panel {
@@ -125,6 +130,19 @@ impl Panel {
         self.y_range = Some((lo, hi));
         self
     }
+    /// Adds a note (see [`Panel::notes`]).
+    pub fn note(mut self, text: impl Into<String>) -> Self {
+        self.notes.push(text.into());
+        self
+    }
+    /// Whether any series has a point that can be drawn on the panel's axes.
+    fn has_data(&self) -> bool {
+        self.series.iter().any(|s| {
+            s.x.iter().zip(&s.y).any(|(&x, &y)| {
+                transform(x, self.log_x).is_some() && transform(y, self.log_y).is_some()
+            })
+        })
+    }
     /// Logarithmic axes.
     pub fn log_log(mut self) -> Self {
         self.log_x = true;
@@ -144,6 +162,10 @@ pub struct Figure {
     pub panels: Vec<Panel>,
     /// Panels per row.
     pub columns: usize,
+    /// Notes on the figure as a whole (JSON only): what a reader of the PNG is not told
+    /// there, e.g. why some points are unconverged.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
 }
 
 /// A figure could not be written.
@@ -185,7 +207,14 @@ impl Figure {
             caption: caption.into(),
             panels: Vec::new(),
             columns: columns.max(1),
+            notes: Vec::new(),
         }
+    }
+
+    /// Adds a note (see [`Figure::notes`]).
+    pub fn note(mut self, text: impl Into<String>) -> Self {
+        self.notes.push(text.into());
+        self
     }
 
     /// Adds a panel.
@@ -278,7 +307,13 @@ fn tick_label(v: f64, log: bool) -> String {
     // A tick at zero computed as a sum of steps can come out as ~1e-17: print it as 0.
     let v = if !log && v.abs() < 1e-12 { 0.0 } else { v };
     if log {
-        format!("1e{}", v.round() as i64)
+        // a tick between decades is labelled with its value (one significant digit), so
+        // that two ticks never read the same power of ten
+        if (v - v.round()).abs() < 1e-6 {
+            format!("1e{}", v.round() as i64)
+        } else {
+            format!("{:.0e}", 10f64.powf(v))
+        }
     } else if v.abs() < 1e-12 {
         "0".to_string()
     } else if v.abs() >= 1e-3 && v.abs() < 1e4 {
@@ -445,6 +480,20 @@ fn draw_panel<DB: DrawingBackend>(
             first = false;
         }
     }
+    if !panel.has_data() {
+        // An empty panel says why: its notes, one line each, from the top left.
+        let style = TextStyle::from(("sans-serif", 14).into_font()).color(&BLACK);
+        for (k, line) in panel.notes.iter().enumerate() {
+            let at = (
+                x0 + 0.02 * (x1 - x0),
+                y1 - (y1 - y0) * (0.05 + 0.07 * k as f64),
+            );
+            chart
+                .plotting_area()
+                .draw(&Text::new(line.as_str(), at, style.clone()))
+                .map_err(|e| e.to_string())?;
+        }
+    }
     if legend {
         chart
             .configure_series_labels()
@@ -481,6 +530,23 @@ mod tests {
         assert!(matches!(c, SeriesLabelPosition::UpperRight));
         let band = 42.0 / 308.0;
         assert!((top - 1.0 / (1.0 - band)).abs() < 1e-12, "top {top}");
+    }
+
+    #[test]
+    fn log_ticks_between_decades_read_their_value() {
+        assert_eq!(tick_label(2.0, true), "1e2");
+        assert_eq!(tick_label(-3.0, true), "1e-3");
+        // 10^1.5 = 31.6: one significant digit, not a second "1e2"
+        assert_eq!(tick_label(1.5, true), "3e1");
+    }
+
+    #[test]
+    fn empty_panel_notes_are_kept() {
+        let p = Panel::new("e", "x", "y").note("no cycle here");
+        assert!(!p.has_data());
+        assert_eq!(p.notes, vec!["no cycle here".to_string()]);
+        let q = p.with(Series::line("a", vec![0.0, 1.0], vec![0.0, 1.0]));
+        assert!(q.has_data());
     }
 
     #[test]

@@ -111,12 +111,14 @@ pub fn reproduce(out: &Path) -> Result<(), Failure> {
             esc(&c.paper),
             esc(&c.ours),
             esc(&c.parameters),
-            if c.agree { "yes" } else { "**no**" },
+            c.verdict(),
             esc(&c.evidence)
         );
     }
-    let agree = all.iter().filter(|c| c.1.agree).count();
-    let _ = writeln!(report, "\n{agree} of {} claims agree.\n\n## Timing\n\n| fig | content | seconds |\n|---|---|---|\n{timing}\nTotal: {total:.1} s on {} threads.", all.len(), rayon::current_num_threads());
+    let agree = all.iter().filter(|c| c.1.agree && !c.1.comparison).count();
+    let verdicts = all.iter().filter(|c| !c.1.comparison).count();
+    let comparisons = all.len() - verdicts;
+    let _ = writeln!(report, "\n{agree} of {verdicts} claims agree ({comparisons} further rows are comparisons with other theories, without a verdict).\n\n## Timing\n\n| fig | content | seconds |\n|---|---|---|\n{timing}\nTotal: {total:.1} s on {} threads.", rayon::current_num_threads());
     super::output::write_file(&out.join("report.md"), report.as_bytes())?;
     let claims: Vec<&Claim> = all.iter().map(|c| &c.1).collect();
     super::output::write_file(
@@ -126,9 +128,8 @@ pub fn reproduce(out: &Path) -> Result<(), Failure> {
             .as_bytes(),
     )?;
     note(&format!(
-        "wrote {} ({agree}/{} claims agree) in {total:.1} s",
+        "wrote {} ({agree}/{verdicts} claims agree, {comparisons} comparisons) in {total:.1} s",
         out.join("report.md").display(),
-        all.len()
     ));
     if failed.is_empty() {
         Ok(())

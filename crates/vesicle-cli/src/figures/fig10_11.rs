@@ -5,12 +5,17 @@
 
 use super::{fx, model, trace, Claim, FigureOutput};
 use rayon::prelude::*;
-use vesicle_ks::analysis::attractors::ConvergenceOptions;
+use vesicle_ks::analysis::attractors::{
+    find_attractors, initial_angles, AttractorOptions, ConvergenceOptions,
+};
 use vesicle_ks::analysis::default_method;
 use vesicle_ks::analysis::fold::alpha_bounds;
 use vesicle_ks::analysis::mean_shear::{locking_window, return_map};
-use vesicle_ks::analysis::response::{log_frequencies, sweep, CycleMeasures, Window};
+use vesicle_ks::analysis::response::{
+    log_frequencies, sweep, CycleMeasures, MeasureStatus, Window,
+};
 use vesicle_ks::analysis::strobe::StroboscopicMap;
+use vesicle_ks::model::{PaperFitV09, Viscosities};
 use vesicle_plot::{Figure, Panel, Series};
 
 pub(super) fn fig10(_tick: &(dyn Fn() + Sync)) -> FigureOutput {
@@ -309,6 +314,7 @@ pub(super) fn fig11(tick: &(dyn Fn() + Sync)) -> FigureOutput {
     }
     let mut claims = Vec::new();
     let mut delays = Vec::new();
+    let mut sets: Vec<(f64, f64, Vec<CycleMeasures>)> = Vec::new();
     for (k, &(gm, r)) in [(2.0, 0.05), (2.0, 0.25), (1.0, 0.25)].iter().enumerate() {
         let g0 = gm * r;
         let ms = sweep(
@@ -369,7 +375,9 @@ pub(super) fn fig11(tick: &(dyn Fn() + Sync)) -> FigureOutput {
             "extrema over one period, 400 samples with parabolic refinement",
         ));
         delays.push((gm, r, hi.f, hi.theta_delay - hi.alpha_delay));
+        sets.push((gm, r, ms));
     }
+    claims.extend(mean_shear_response_claims(&sets, &freqs, &method));
     let period_fraction = |x: f64| x.rem_euclid(1.0);
     let (f_hi, frac) = (delays[1].2, period_fraction(delays[1].3));
     claims.push(Claim::new(
@@ -389,6 +397,7 @@ pub(super) fn fig11(tick: &(dyn Fn() + Sync)) -> FigureOutput {
     ));
     let amps: Vec<f64> = (1..=19).map(|k| 0.1 * k as f64).collect();
     let mut pd = Panel::new("(d) max / min θ vs γ̇_0*, γ̇_m* = 2", "γ̇_0*", "θ/π");
+    let mut grows = Vec::new();
     for (k, &f) in [0.01, 0.1, 0.5].iter().enumerate() {
         let ms: Vec<CycleMeasures> = amps
             .par_iter()
@@ -406,6 +415,13 @@ pub(super) fn fig11(tick: &(dyn Fn() + Sync)) -> FigureOutput {
                 r
             })
             .collect();
+        let ptp: Vec<f64> = ms.iter().map(|m| m.theta_max - m.theta_min).collect();
+        grows.push((
+            f,
+            ptp.windows(2).all(|w| w[1] > w[0]),
+            ptp[0],
+            ptp[ptp.len() - 1],
+        ));
         pd = pd
             .with(
                 Series::line(
@@ -424,5 +440,188 @@ pub(super) fn fig11(tick: &(dyn Fn() + Sync)) -> FigureOutput {
                 .color(k),
             );
     }
+    claims.push(Claim::new(
+        "Sec. V: the amplitudes grow with gamma_0 (Fig. 11d)",
+        "increasing with gamma_0",
+        grows
+            .iter()
+            .map(|(f, _, a, b)| {
+                format!(
+                    "f = {f}: peak-to-peak theta/pi {} at gamma_0 = 0.1 to {} at 1.9",
+                    fx(*a, 4),
+                    fx(*b, 4)
+                )
+            })
+            .collect::<Vec<_>>()
+            .join("; "),
+        "eta = 1, gamma_m = 2, gamma_0 = 0.1..1.9",
+        grows.iter().all(|g| g.1),
+        "the cycles of panel (d); agree = peak-to-peak theta strictly increasing along the gamma_0 grid at each of the three f",
+    ));
     (Figure::new("fig11", "Fig. 11: TT phase with finite mean shear: (a)-(c) vs f for (gamma_m, gamma_0/gamma_m); (d) vs gamma_0", 2).with(pa).with(pb).with(pc).with(pd), claims)
+}
+
+/// The Sec. V statements on the response with finite mean shear (`0 < gamma_0 < gamma_m`),
+/// from the frequency sweeps of Fig. 11a-c (`sets`: `(gamma_m, gamma_0/gamma_m, measures)`),
+/// plus an attractor search for the single limit cycle.
+fn mean_shear_response_claims<I: vesicle_ks::integrate::Integrator + Sync>(
+    sets: &[(f64, f64, Vec<CycleMeasures>)],
+    freqs: &[f64],
+    method: &I,
+) -> Vec<Claim> {
+    let ok = |m: &CycleMeasures| m.status == MeasureStatus::Ok;
+    let mut claims = Vec::new();
+    // amplitudes fall with f: peak-to-peak alpha and theta non-increasing along the f grid
+    // (1e-6 allows the convergence tolerance 1e-7 of each cycle's start on both ends)
+    let falls: Vec<String> = sets
+        .iter()
+        .map(|(gm, r, ms)| {
+            let mono = |g: fn(&CycleMeasures) -> f64| {
+                ms.windows(2)
+                    .filter(|w| ok(&w[0]) && ok(&w[1]))
+                    .all(|w| g(&w[1]) <= g(&w[0]) + 1e-6)
+            };
+            let a = mono(|m| m.alpha_max - m.alpha_min);
+            let t = mono(|m| m.theta_max - m.theta_min);
+            format!(
+                "({gm}, {r}): alpha {}, theta {}",
+                if a { "falls" } else { "not monotone" },
+                if t { "falls" } else { "not monotone" }
+            )
+        })
+        .collect();
+    claims.push(Claim::new(
+        "Sec. V: the amplitudes of alpha and theta decrease with increasing f",
+        "decreasing with f",
+        falls.join("; "),
+        "eta = 1, (gamma_m, gamma_0/gamma_m) of Fig. 11",
+        falls.iter().all(|s| !s.contains("not")),
+        "peak-to-peak alpha and theta/pi of the measured cycles along the f grid of Fig. 11a-b; agree = non-increasing (within 1e-6) for every set",
+    ));
+    // theta lags more than alpha
+    let lag: Vec<(f64, f64, f64, f64)> = sets
+        .iter()
+        .map(|(gm, r, ms)| {
+            let d: Vec<f64> = ms
+                .iter()
+                .filter(|m| ok(m))
+                .map(|m| m.theta_delay - m.alpha_delay)
+                .collect();
+            let lo = d.iter().copied().fold(f64::INFINITY, f64::min);
+            (*gm, *r, lo, d.last().copied().unwrap_or(f64::NAN))
+        })
+        .collect();
+    claims.push(Claim::new(
+        "Sec. V: theta shows greater delays than alpha",
+        "theta delay > alpha delay",
+        lag.iter()
+            .map(|(gm, r, lo, hi)| format!("({gm}, {r}): theta - alpha delay from {} (min over f) to {} period at the highest f", fx(*lo, 4), fx(*hi, 3)))
+            .collect::<Vec<_>>()
+            .join("; "),
+        "eta = 1, (gamma_m, gamma_0/gamma_m) of Fig. 11",
+        lag.iter().all(|(_, _, lo, hi)| *lo > -1e-3 && *hi > 0.01),
+        "phase delays (fundamental Fourier coefficient) of -theta and of alpha behind sin(2 pi f t), 400 samples per period; agree = theta's delay at least alpha's at every f (1e-3 period for the sampling) and larger by > 0.01 period at the highest f",
+    ));
+    // delays almost independent of gamma_0 and gamma_m
+    let spread = |g: fn(&CycleMeasures) -> f64| {
+        (0..freqs.len())
+            .filter_map(|i| {
+                let v: Vec<f64> = sets
+                    .iter()
+                    .filter_map(|(_, _, ms)| ms.get(i).filter(|m| ok(m)).map(g))
+                    .collect();
+                (v.len() == sets.len()).then(|| {
+                    let (lo, hi) = v
+                        .iter()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
+                            (l.min(x), h.max(x))
+                        });
+                    (hi - lo, freqs[i])
+                })
+            })
+            .fold((0.0f64, f64::NAN), |m, x| if x.0 > m.0 { x } else { m })
+    };
+    let (sa, fa) = spread(|m| m.alpha_delay);
+    let (st, ft) = spread(|m| m.theta_delay);
+    claims.push(Claim::new(
+        "Sec. V: the delays are almost independent of gamma_0 and gamma_m",
+        "almost independent",
+        format!(
+            "largest spread over the three sets: alpha delay {} period (at f = {}), theta delay {} period (at f = {})",
+            fx(sa, 4),
+            fx(fa, 4),
+            fx(st, 4),
+            fx(ft, 4)
+        ),
+        "eta = 1, (gamma_m, gamma_0/gamma_m) = (2, 0.05), (2, 0.25), (1, 0.25)",
+        sa < 0.05 && st < 0.05,
+        "phase delays at each f of the grid, all three sets measured; agree = spread below 0.05 period (the separation at which Fig. 11c's lines would read as distinct)",
+    ));
+    // oscillation about the steady state at gamma_m (smallest relative amplitude)
+    if let Some((gm, r, ms)) = sets.iter().min_by(|a, b| a.1.total_cmp(&b.1)) {
+        let v = Viscosities {
+            eta_in: 1.0,
+            eta_mb: 0.0,
+        };
+        let ss = vesicle_ks::analysis::steady::classify(&PaperFitV09, v, *gm).ok();
+        let (a_ss, t_ss) = (
+            ss.as_ref().and_then(|s| s.alpha_ss).unwrap_or(f64::NAN),
+            ss.as_ref().and_then(|s| s.theta_ss).unwrap_or(f64::NAN) / std::f64::consts::PI,
+        );
+        let worst = ms
+            .iter()
+            .filter(|m| ok(m))
+            .map(|m| {
+                let ca = (0.5 * (m.alpha_max + m.alpha_min) - a_ss).abs()
+                    / (m.alpha_max - m.alpha_min).max(1e-12);
+                let ct = (0.5 * (m.theta_max + m.theta_min) - t_ss).abs()
+                    / (m.theta_max - m.theta_min).max(1e-12);
+                ca.max(ct)
+            })
+            .fold(0.0f64, f64::max);
+        claims.push(Claim::new(
+            "Sec. V: alpha and theta oscillate around their steady values at gamma = gamma_m",
+            "around the steady state at gamma_m",
+            format!(
+                "steady alpha {} theta/pi {} at gamma = {gm}; the cycles' mid-range lies within {} of their peak-to-peak from it (worst f)",
+                fx(a_ss, 4),
+                fx(t_ss, 4),
+                fx(worst, 3)
+            ),
+            &format!("eta = 1, gamma_m = {gm}, gamma_0/gamma_m = {r}"),
+            worst < 0.1,
+            "steady TT fixed point by Newton at gamma_m; mid-range (max + min)/2 of each measured cycle of Fig. 11a-b; agree = within 10% of the peak-to-peak at every f (a second-order shift of the centre, O(amplitude^2), is 5% at this gamma_0/gamma_m)",
+        ));
+    }
+    // a single limit cycle even at high f (gamma_m = 2, gamma_0 = 1)
+    let counts: Vec<(f64, usize, usize)> = [0.02, 0.2, 1.0]
+        .iter()
+        .map(|&f| {
+            let m = model(1.0, 2.0, 1.0, f);
+            let map = StroboscopicMap::new(&m, method).expect("oscillatory shear");
+            let init: Vec<(f64, [f64; 2])> = initial_angles(12)
+                .into_iter()
+                .map(|x| (x, [0.325, x * std::f64::consts::PI]))
+                .collect();
+            let t = find_attractors(&map, &m.shear, &init, &AttractorOptions::default(), &|| {});
+            (
+                f,
+                t.attractors.len(),
+                t.unconverged + t.failed.iter().map(|x| x.1).sum::<usize>(),
+            )
+        })
+        .collect();
+    claims.push(Claim::new(
+        "Sec. V: with 0 < gamma_0 < gamma_m only one limit cycle exists, even at high f",
+        "one",
+        counts
+            .iter()
+            .map(|(f, n, u)| format!("f = {f}: {n} (unconverged or failed {u})"))
+            .collect::<Vec<_>>()
+            .join("; "),
+        "eta = 1, gamma_m = 2, gamma_0 = 1, 12 initial angles at alpha = 0.325",
+        counts.iter().all(|c| c.1 == 1 && c.2 == 0),
+        "attractor search (cap 4000 periods); agree = exactly one attractor and every initial angle reaches it",
+    ));
+    claims
 }

@@ -292,6 +292,8 @@ pub(super) fn fig12(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOut
         "image of 201 angles under the deterministic half-period map (RK4, dt = 1e-3); agree = within 0.05 (the paper's reading precision) of the printed interval",
     ));
 
+    claims.extend(reversibility_claims()?);
+
     // ensemble checks of (b), (c) and (d); at chi = 100 over the half period of (b)
     let mut ex = Vec::new();
     let mut ey = Vec::new();
@@ -578,4 +580,69 @@ pub(super) fn fig13(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOut
     .with(dpanel)
     .with(scan_panel);
     Ok((fig, claims))
+}
+
+/// Sec. VI-VII: the rigid KS vesicle returns exactly to its angle after every period (the
+/// equation is symmetric under time reversal), the deformable one does not, and its approach
+/// to the limit cycle is slower at smaller gamma_0.
+fn reversibility_claims() -> Fallible<Vec<Claim>> {
+    use vesicle_ks::analysis::default_method;
+    use vesicle_ks::analysis::fixed_points::{newton, NewtonOptions};
+    use vesicle_ks::analysis::fold::alpha_bounds;
+    use vesicle_ks::analysis::strobe::StroboscopicMap;
+    use vesicle_ks::model::ShapeFunctions;
+    let method = default_method();
+    let angles: Vec<f64> = (0..64).map(|k| PI * (-0.5 + k as f64 / 64.0)).collect();
+    let mut claims = Vec::new();
+    // the largest one-period displacement over 64 angles, rigid and deformable, f = 0.02..0.5
+    let mut rigid_worst = 0.0f64;
+    let mut deformable_least = f64::INFINITY;
+    for &f in &[0.02, 0.1, 0.5] {
+        let rigid = model(Kind::Rigid, shear(f));
+        let map = StroboscopicMap::new(&rigid, &method).map_err(|e| e.to_string())?;
+        let deformable = super::model(1.0, 0.0, 1.0, f);
+        let dmap = StroboscopicMap::new(&deformable, &method).map_err(|e| e.to_string())?;
+        for &t in &angles {
+            let y = map.map([t]).map_err(|e| e.to_string())?;
+            rigid_worst = rigid_worst.max((y[0] - t).abs());
+            let a0 = PaperFitV09.alpha_rest();
+            let d = dmap.map([a0, t]).map_err(|e| e.to_string())?;
+            deformable_least = deformable_least.min((d[1] - t).abs().max((d[0] - a0).abs()));
+        }
+    }
+    claims.push(Claim::new(
+        "Sec. VII: the rigid (original) KS vesicle returns exactly to its angle after each period (time reversal), so it has no attractor at gamma_m = 0",
+        "exact return",
+        format!("max |theta(t + 1/f) - theta(t)| = {rigid_worst:.1e} rad over 64 angles at f = 0.02, 0.1, 0.5; the deformable model (gamma_0 = 1, eta = 1, from the rest shape) moves by at least {deformable_least:.1e}"),
+        "rigid KS, eta_in = 1, gamma_0 = 1, gamma_m = 0",
+        rigid_worst < 1e-7 && deformable_least > 1e-4,
+        "one period of the stroboscopic map, DOP853 rtol 1e-10 atol 1e-12; agree = the rigid return within 1e-7 (the accumulated tolerance of a period's ~10^2 steps at 1e-10, with a factor 10 of margin) and the deformable start displaced by more than 1e-4 (reversibility broken by the shape equation)",
+    ));
+    // the leading Floquet multiplier of the TT-based cycle at f = 0.1 for decreasing gamma_0
+    let amps = [1.0, 0.3, 0.1, 0.03];
+    let mut lams = Vec::new();
+    for &g0 in &amps {
+        let m = super::model(1.0, 0.0, g0, 0.1);
+        let map = StroboscopicMap::new(&m, &method).map_err(|e| e.to_string())?;
+        let y0 = [PaperFitV09.alpha_rest(), 0.0];
+        let lam = newton(&map, y0, Some(0), alpha_bounds(), &NewtonOptions::default())
+            .ok()
+            .filter(|p| p.stable)
+            .map(|p| p.moduli()[0]);
+        lams.push(lam);
+    }
+    let vals: Vec<f64> = lams.iter().map(|l| l.unwrap_or(f64::NAN)).collect();
+    claims.push(Claim::new(
+        "Sec. VII: the shape equation breaks the reversibility, but the approach to the limit cycle is slower at smaller gamma_0",
+        "slower at smaller gamma_0",
+        amps.iter()
+            .zip(&vals)
+            .map(|(g, l)| format!("gamma_0 = {g}: |lambda| = {}", fx(*l, 6)))
+            .collect::<Vec<_>>()
+            .join(", "),
+        "deformable, eta_in = 1, f = 0.1, TT-based cycle (winding 0)",
+        vals.iter().all(|v| v.is_finite() && *v < 1.0) && vals.windows(2).all(|w| w[1] > w[0]),
+        "leading Floquet multiplier of the stable period-1 cycle by Newton from the rest shape at theta = 0 (variational Jacobian); the distance to the cycle shrinks by |lambda| per period, so |lambda| closer to 1 is a slower approach; agree = stable at every gamma_0 and |lambda| increasing as gamma_0 decreases",
+    ));
+    Ok(claims)
 }

@@ -37,15 +37,37 @@ pub(super) fn fig2c() -> FigureOutput {
         .iter()
         .map(|&e| steady::rigid_angular_velocities(b(e)).1)
         .collect();
+    // The membrane's phase angle: -<omega>/gamma (Eq. 2's field; see `mean_membrane_rate`).
+    let omega: Vec<f64> = etas
+        .iter()
+        .map(|&e| mean_membrane_rate(a0, e, b(e)))
+        .collect();
     let eta_c = critical_viscosity(&PaperFitV09, 0.0).unwrap_or(f64::NAN);
-    let fig = Figure::new("fig2c", "Fig. 2c: fixed-shape KS vesicle at V* = 0.9, eta_mb* = 0: TT angle theta_0/pi, mean angular velocity -<dtheta/dt>/gamma and theta-dot_m/gamma vs eta_in*", 1)
+    // y from 0 (every quantity is non-negative, and theta/pi and -<dtheta/dt> start at 0) to
+    // the largest value drawn
+    let top = [&theta, &mean, &msq, &omega]
+        .iter()
+        .flat_map(|v| v.iter().copied().filter(|x| x.is_finite()))
+        .fold(0.0f64, f64::max);
+    let fig = Figure::new("fig2c", "Fig. 2c: fixed-shape KS vesicle at V* = 0.9, eta_mb* = 0: TT angle theta_0/pi, mean angular velocity -<dtheta/dt>/gamma, theta-dot_m/gamma and the membrane's mean phase-angle velocity -<omega>/gamma vs eta_in* (y from 0 to the largest value drawn; theta-dot_m/gamma = 0.5 sqrt(1 + B^2/2) runs from 0.96 at eta_in* = 0.1 to 0.57)", 1)
         .with(
-            Panel::new("(c) V* = 0.9, γ* ≪ 1", "η_in*", "θ/π,  −⟨θ̇⟩/γ̇,  θ̇_m/γ̇")
+            Panel::new("(c) V* = 0.9, γ* ≪ 1", "η_in*", "θ/π,  angular velocities / γ̇")
                 .with(Series::line("θ/π (TT)", etas.clone(), theta))
                 .with(Series::line("−⟨θ̇⟩/γ̇", etas.clone(), mean))
-                .with(Series::dashed("θ̇_m/γ̇", etas, msq))
-                .y_range(0.0, 0.6),
+                .with(Series::dashed("θ̇_m/γ̇", etas.clone(), msq))
+                .with(Series::dashed("−⟨ω⟩/γ̇", etas, omega))
+                .y_range(0.0, 1.05 * top),
         );
+    // One-sided slopes at eta_c (step h = 1e-5: the sqrt(B - 1) kink gives a slope
+    // ~ 1/sqrt(h) on the TB side, a smooth curve a one-sided difference O(h) relative).
+    let h = 1e-5;
+    let kink = |g: &dyn Fn(f64) -> f64| {
+        let (l, r) = ((g(eta_c) - g(eta_c - h)) / h, (g(eta_c + h) - g(eta_c)) / h);
+        ((r - l).abs() / l.abs().max(r.abs()).max(1e-12), l, r)
+    };
+    let k_mean = kink(&|e| -steady::rigid_angular_velocities(b(e)).0);
+    let k_omega = kink(&|e| mean_membrane_rate(a0, e, b(e)));
+    let k_msq = kink(&|e| steady::rigid_angular_velocities(b(e)).1);
     let b1 = b(1.0);
     let jeff = f0(a0).value * f1(a0).value;
     let claims = vec![
@@ -56,6 +78,17 @@ pub(super) fn fig2c() -> FigureOutput {
             "V*=0.9, eta_mb=0, gamma->0",
             (eta_c - 5.3).abs() < 0.05,
             "bisection on B(alpha_0; eta) = 1",
+        ),
+        Claim::new(
+            "Sec. III: at eta_c the derivatives of the mean angular velocities of theta and of the phase angle omega are discontinuous, while theta-dot_m changes smoothly",
+            "kinks in <theta-dot>, <omega>; theta-dot_m smooth",
+            format!(
+                "slopes left / right of eta_c: -<theta-dot>/gamma {} / {}, -<omega>/gamma {} / {}, theta-dot_m/gamma {} / {}",
+                fx(k_mean.1, 4), fx(k_mean.2, 2), fx(k_omega.1, 4), fx(k_omega.2, 2), fx(k_msq.1, 5), fx(k_msq.2, 5)
+            ),
+            "V* = 0.9, eta_mb = 0, gamma -> 0 (fixed shape)",
+            k_mean.0 > 0.5 && k_omega.0 > 0.5 && k_msq.0 < 0.01,
+            "one-sided differences (step 1e-5) of the closed forms at eta_c: <theta-dot> = -(gamma/2) sqrt(1 - B^2) in TB, theta-dot_m^2 = (gamma^2/4)(1 + B^2/2), <omega> from the KS kinematics (see the figure's code: -<omega>/gamma = <cos 2 theta>/(2 f1 D)); agree = relative slope jump > 0.5 for both mean velocities and < 0.01 for theta-dot_m",
         ),
         Claim::new(
             "Sec. VII: B at eta_in = 1 and TT angle",
@@ -79,6 +112,26 @@ pub(super) fn fig2c() -> FigureOutput {
         ),
     ];
     (fig, claims)
+}
+
+/// The membrane's mean phase-angle velocity `-<omega>/gamma` of the fixed-shape KS vesicle in
+/// steady shear (docs/model.md, "The membrane's phase angle"). The paper's membrane field
+/// (Eq. 2) is `omega (-(a1/a2) x2, (a2/a1) x1, 0)`; Keller and Skalak's kinematics give
+/// `d theta/dt = -gamma/2 + (gamma/2) f0 f1 cos 2 theta - f0 omega`, and Eq. 4's `B` follows
+/// from it with `omega = -(gamma/2) cos 2 theta / (f1 D)`, `D = 1 + f2 (eta_in - 1)`
+/// (eta_mb = 0). Time-averaging with `<d theta/dt> = (gamma/2) (-1 + B <cos 2 theta>)`:
+/// `<cos 2 theta> = 1/B` (TT) or `(1 - sqrt(1 - B^2))/B` (TB), so
+/// `-<omega>/gamma = <cos 2 theta>/(2 f1 D)`. Limits: a sphere tank-treads at the vorticity,
+/// 1/2; the Jeffery limit `D -> infinity` has no membrane motion. The kink at `B = 1` is the
+/// discontinuous derivative at eta_c of Sec. III.
+fn mean_membrane_rate(alpha: f64, eta_in: f64, b: f64) -> f64 {
+    let d = 1.0 + PaperFitV09.f2(alpha).value * (eta_in - 1.0);
+    let cos2 = if b >= 1.0 {
+        1.0 / b
+    } else {
+        (1.0 - (1.0 - b * b).sqrt()) / b
+    };
+    cos2 / (2.0 * f1(alpha).value * d)
 }
 
 /// The reduced shear rate at Lebedev's `S` ([`LebedevParameters::shear_rate_of`]).
@@ -287,17 +340,16 @@ pub(super) fn fig2a(tick: &(dyn Fn() + Sync)) -> FigureOutput {
         onset.iter().all(|(_, o)| o.is_some_and(|(a, b)| b > 1.0 && a < 5.0)),
         "first S of the grid whose SW window exceeds twice the classifier's unresolved band; agree = the onset lies at S of order one (between 1 and 5). Lebedev's perturbation theory: S > sqrt 3",
     ));
-    claims.push(Claim::new(
+    claims.push(Claim::comparison(
         "Sec. III (Lebedev's perturbation theory, for comparison): TT-TB transition at Lambda = 2/sqrt 3 = 1.155 for S -> 0",
-        "1.155",
+        "1.155 (Lebedev et al., quoted)",
         low_s
             .iter()
             .map(|(v, _, _, c, _)| format!("V* = {v}: {}", fx(*c, 3)))
             .collect::<Vec<_>>()
             .join("; "),
         "eta_mb = 0, S -> 0 (B(alpha_0) = 1)",
-        low_s.iter().all(|(_, _, _, c, _)| (c - 2.0 / 3f64.sqrt()).abs() < 0.05),
-        "the KS limit is V*-dependent: for Delta_S -> 0 it tends to sqrt(3/10 pi)(23/24)/(0.8 C_KS) = 1.107 (B ~ 2 alpha_0 + 1/(2 alpha_0 (1 + 0.4 (eta - 1))), alpha_0 -> C_KS sqrt(Delta_S), C_KS of Fig. 2b), 4% below Lebedev's 2/sqrt 3, and at these V* the finite-Delta_S terms raise it to 1.6-2.1; agree = within 0.05",
+        "a comparison, no verdict: the paper quotes Lebedev's value for the perturbation theory and does not claim the KS theory gives it. The KS limit is V*-dependent: for Delta_S -> 0 it tends to sqrt(3/10 pi)(23/24)/(0.8 C_KS) = 1.107 (B ~ 2 alpha_0 + 1/(2 alpha_0 (1 + 0.4 (eta - 1))), alpha_0 -> C_KS sqrt(Delta_S), C_KS of Fig. 2b), 4% below Lebedev's 2/sqrt 3, and at these V* the finite-Delta_S terms raise it to 1.6-2.1",
     ));
     let fig = Figure::new(
         "fig2a",
@@ -422,13 +474,12 @@ pub(super) fn fig2b() -> FigureOutput {
     let (dev90, dev82) = (dev(0.9), dev(0.82));
     let gradual = th.windows(2).all(|w| w[1] > w[0]) && th.iter().all(|t| *t > 0.0);
     let claims = vec![
-        Claim::new(
+        Claim::comparison(
             "Sec. III: leading-order theta = pi/4 - C sqrt(Delta_S) with C ~ 0.35: the fit of Seifert's perturbation theory to Kantsler-Steinberg's experiment (not a KS prediction), against the exact KS limit",
-            "C ~ 0.35 (perturbation theory / experiment)",
+            "C ~ 0.35 (perturbation theory / experiment fit)",
             format!("KS: C_KS = sqrt(45/128 pi) = {} exactly ({} from the closed forms)", fx(c_ks(), 5), fx(c_closed, 5)),
             "eta_in = 1, eta_mb = 0, Delta_S -> 0",
-            (c_ks() - 0.35).abs() < 0.005,
-            format!("at eta_in = 1, B = (1 + a^2)/(2a) and theta_0 = pi/4 - arctan(alpha_0) exactly (the family's theta_0 differs from it by {identity:.1e}), so C_KS = lim alpha_0/sqrt(Delta_S) = sqrt(45/128 pi) for the prolate spheroid (the computed rest shape at V* = 0.99 is the spheroid to {rest_gap:.1e} in alpha_0); the closed forms at aspect ratio 1 + 1e-3, 1 + 2e-3, Richardson-extrapolated, give {} (error O(1e-6)); agree = within the printed precision (0.005). The KS limit is {:.1}% below 0.35, which the paper takes from perturbation theory and experiment; the KS theory does not predict 0.35", fx(c_closed, 6), 100.0 * (1.0 - c_ks() / 0.35)),
+            format!("a comparison, no verdict: 0.35 is the perturbation theory / experiment fit the paper quotes, not a KS prediction. At eta_in = 1, B = (1 + a^2)/(2a) and theta_0 = pi/4 - arctan(alpha_0) exactly (the family's theta_0 differs from it by {identity:.1e}), so C_KS = lim alpha_0/sqrt(Delta_S) = sqrt(45/128 pi) for the prolate spheroid (the computed rest shape at V* = 0.99 is the spheroid to {rest_gap:.1e} in alpha_0); the closed forms at aspect ratio 1 + 1e-3, 1 + 2e-3, Richardson-extrapolated, give {} (error O(1e-6)). The KS limit is {:.1}% below 0.35, which the paper takes from perturbation theory and experiment; the KS theory does not predict 0.35", fx(c_closed, 6), 100.0 * (1.0 - c_ks() / 0.35)),
         ),
         Claim::new(
             "Sec. III: at V* >~ 0.9 the theories and the experiments agree (the KS theta against the line pi/4 - 0.35 sqrt(Delta_S), which the experiment follows at V* >= 0.82)",

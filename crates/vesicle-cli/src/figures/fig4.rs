@@ -2,13 +2,28 @@
 //! theta_int (alpha_int = 0.325 at t = 0) are assigned to the attractor they reach; a point
 //! is drawn at (theta_int/pi, f) in the colour of the attractor's class (a second attractor of
 //! the same class in the same row in a colour of its own).
+//!
+//! Labels follow the attractor, not the row: a cycle without net rotation whose theta swings
+//! over at least pi per period is a TB rotation ("TB-based": clockwise and back), whatever
+//! the centre of its swing. The centre alone (the rule of [`classify_cycle`]) flips between
+//! 0 and -pi/2 each time the rotation amplitude of the single TB cycle of (10, 8) drops by a
+//! half-turn (Fig. 8c), which labelled one attractor two ways on alternate rows. "Around
+//! -pi/2" is kept for the small cycle between -theta_0 and theta_0 - pi (swing below pi).
+//!
+//! Rows where initial angles do not converge within the cap are explained in the figure's
+//! JSON notes: the period-1 cycles there by multi-start Newton and their leading Floquet
+//! multiplier, i.e. how many periods convergence would need.
+//!
+//! [`classify_cycle`]: vesicle_ks::analysis::attractors::classify_cycle
 
-use super::{model, Claim, FigureOutput};
+use super::{fx, model, Claim, FigureOutput};
 use std::f64::consts::PI;
 use vesicle_ks::analysis::attractors::{
     find_attractors, initial_angles, AttractorOptions, CycleClass,
 };
 use vesicle_ks::analysis::default_method;
+use vesicle_ks::analysis::fixed_points::{find_fixed_points, SearchOptions};
+use vesicle_ks::analysis::fold::alpha_bounds;
 use vesicle_ks::analysis::response::log_frequencies;
 use vesicle_ks::analysis::strobe::StroboscopicMap;
 use vesicle_plot::{Figure, Panel, Series};
@@ -30,6 +45,7 @@ pub(super) fn fig4(name: &str, sets: &[(f64, f64)], tick: &(dyn Fn() + Sync)) ->
         sets.len().min(3),
     );
     let mut claims = Vec::new();
+    let mut notes: Vec<String> = Vec::new();
     for &(g0, eta) in sets {
         // slots: the first attractor of each class, unconverged/failed, then a second (or
         // later) attractor of each class in the same row, so coexisting cycles of one class
@@ -41,14 +57,18 @@ pub(super) fn fig4(name: &str, sets: &[(f64, f64)], tick: &(dyn Fn() + Sync)) ->
             let map = StroboscopicMap::new(&m, &method).expect("oscillatory shear");
             let init: Vec<(f64, [f64; 2])> = thetas.iter().map(|&x| (x, [0.325, x * PI])).collect();
             let mut opts = AttractorOptions::default();
-            opts.convergence.max_periods = 1500;
+            opts.convergence.max_periods = MAX_PERIODS;
             let t = find_attractors(&map, &m.shear, &init, &opts, tick);
             second_at.push((f, t.attractors.len() >= 2));
+            let classes: Vec<CycleClass> = t.attractors.iter().map(label_class).collect();
+            if t.unconverged > 0 {
+                notes.push(unconverged_note(g0, eta, f, t.unconverged, &map));
+            }
             for (x, id) in &t.assignment {
                 let slot = if *id >= 0 {
                     let id = *id as usize;
-                    let c = t.attractors[id].class;
-                    let later = t.attractors[..id].iter().any(|a| a.class == c);
+                    let c = classes[id];
+                    let later = classes[..id].contains(&c);
                     CLASSES
                         .iter()
                         .position(|(k, _)| *k == c)
@@ -74,7 +94,9 @@ pub(super) fn fig4(name: &str, sets: &[(f64, f64)], tick: &(dyn Fn() + Sync)) ->
             }
             let label = match k {
                 k if k < CLASSES.len() => CLASSES[k].1.to_string(),
-                k if k == CLASSES.len() => "unconverged / failed".to_string(),
+                k if k == CLASSES.len() => {
+                    format!("unconverged in {MAX_PERIODS} periods / failed (JSON notes)")
+                }
                 k => format!("{} (2nd cycle)", CLASSES[k - CLASSES.len() - 1].1),
             };
             panel = panel.with(
@@ -107,5 +129,69 @@ pub(super) fn fig4(name: &str, sets: &[(f64, f64)], tick: &(dyn Fn() + Sync)) ->
             ));
         }
     }
+    for n in notes {
+        fig = fig.note(n);
+    }
     (fig, claims)
+}
+
+/// Cap on the shear periods per initial condition.
+const MAX_PERIODS: usize = 1500;
+
+/// The class drawn for an attractor: [`CycleClass`] of the analysis, except that a cycle
+/// without net rotation whose theta swings over at least pi is TB-based (see the module
+/// documentation).
+fn label_class(a: &vesicle_ks::analysis::attractors::Attractor) -> CycleClass {
+    let swing = a.theta_over_pi_range[1] - a.theta_over_pi_range[0];
+    if a.class == CycleClass::AroundMinusHalfPi && swing >= 1.0 {
+        CycleClass::TbBased
+    } else {
+        a.class
+    }
+}
+
+/// Why a row has unconverged initial angles: the stable period-1 cycles that multi-start
+/// Newton finds there (8 seed angles), with the leading multiplier `|lambda|` and the
+/// periods `ln(1e-7 / 0.1) / ln |lambda|` that a start 0.1 away needs to come within the
+/// convergence tolerance 1e-7.
+fn unconverged_note<M, I>(
+    g0: f64,
+    eta: f64,
+    f: f64,
+    count: usize,
+    map: &StroboscopicMap<'_, 2, M, I>,
+) -> String
+where
+    M: vesicle_ks::model::VectorField<2>,
+    I: vesicle_ks::integrate::Integrator,
+{
+    let opts = SearchOptions {
+        seeds_theta: 8,
+        extra_alpha_seeds: 0,
+        ..SearchOptions::default()
+    };
+    let fps = find_fixed_points(map, 0.325, alpha_bounds(), &opts);
+    let stable: Vec<String> = fps
+        .iter()
+        .filter(|p| p.stable)
+        .map(|p| {
+            let lam = p.moduli()[0];
+            format!(
+                "theta/pi {} (winding {}) |lambda| {} (~{:.0} periods)",
+                fx(p.theta_over_pi, 3),
+                p.winding,
+                fx(lam, 5),
+                (1e-6f64).ln() / lam.ln()
+            )
+        })
+        .collect();
+    format!(
+        "(gamma_0, eta_in) = ({g0}, {eta}), f = {}: {count} initial angles unconverged after {MAX_PERIODS} periods. Stable period-1 cycles by Newton: {}",
+        fx(f, 4),
+        if stable.is_empty() {
+            "none (the attractor has a longer period, or is not a cycle)".to_string()
+        } else {
+            stable.join("; ")
+        }
+    )
 }

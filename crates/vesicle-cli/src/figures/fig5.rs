@@ -5,6 +5,10 @@
 use super::{fx, model, trace, Claim, FigureOutput};
 use std::f64::consts::PI;
 use vesicle_ks::analysis::attractors::{find_attractors, initial_angles, AttractorOptions};
+use vesicle_ks::analysis::bifurcation::{
+    cycle_options, second_cycle_bifurcation, second_cycle_point,
+};
+use vesicle_ks::analysis::continuation::Event;
 use vesicle_ks::analysis::default_method;
 use vesicle_ks::analysis::fixed_points::{find_fixed_points, SearchOptions};
 use vesicle_ks::analysis::fold::alpha_bounds;
@@ -106,8 +110,21 @@ pub(super) fn fig5bc() -> FigureOutput {
         (0.01, 0.0, "f_γ* = 0.01"),
     ];
     let mut max01 = f64::NAN;
+    let mut sym = Vec::new();
     for (k, &(f, th, label)) in cases.iter().enumerate() {
         if let Some(c) = trace(&model(1.0, 0.0, 1.0, f), [0.325, th * PI], 2, 400) {
+            // half-period symmetry: sample i + 200 is t + T/2 (400 samples per period)
+            let n = c.alpha.len().saturating_sub(200);
+            let da = (0..n)
+                .map(|i| (c.alpha[i + 200] - c.alpha[i]).abs())
+                .fold(0.0f64, f64::max);
+            let dt = (0..n)
+                .map(|i| {
+                    let s = c.theta[i + 200] + c.theta[i];
+                    (s - s.round()).abs()
+                })
+                .fold(0.0f64, f64::max);
+            sym.push((label, da, dt, n > 0));
             if f == 0.01 {
                 max01 = c.theta.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
             }
@@ -127,7 +144,18 @@ pub(super) fn fig5bc() -> FigureOutput {
     .and_then(|s| s.theta_ss)
     .unwrap_or(f64::NAN)
         / PI;
+    let sym_ok = sym.len() == cases.len() && sym.iter().all(|s| s.3 && s.1 < 1e-6 && s.2 < 1e-6);
     let claims = vec![Claim::new(
+        "Sec. IV: on the limit cycles alpha(t + T/2) = alpha(t) and theta(t + T/2) = -theta(t)",
+        "exact symmetry",
+        sym.iter()
+            .map(|(l, a, t, _)| format!("{l}: max |d alpha| {a:.1e}, max |d theta|/pi {t:.1e}"))
+            .collect::<Vec<_>>()
+            .join("; "),
+        "gamma_0 = 1, eta = 1, the four cycles of panels (b)-(c)",
+        sym_ok,
+        "the cycles sampled at 400 points per period over two periods from their converged stroboscopic point; theta compared modulo pi; agree = both below 1e-6 (the convergence tolerance 1e-7 of the start, grown by at most the cycle's transient amplification, plus the integrator's 1e-10)",
+    ), Claim::new(
         "Sec. IV: at low f theta oscillates between +-theta_0 (steady TT angle)",
         "max theta = theta_0",
         format!(
@@ -155,9 +183,10 @@ pub(super) fn fig5de() -> FigureOutput {
     let f = 0.25;
     let method = default_method();
     let mut pd = Panel::new("(d) cycles around θ = 0, f_γ* = 0.25", "θ/π", "α_D");
-    let mut pe = Panel::new("(e) cycles around θ = −π/2, f_γ* = 0.25", "θ/π", "α_D");
+    let mut pe = Panel::new("(e) cycles around θ = −π/2", "θ/π", "α_D");
     let mut counts = Vec::new();
     let mut fixed = Vec::new();
+    let mut elsewhere = Vec::new();
     for (k, &(g0, eta)) in [(3.0, 1.0), (6.0, 10.0), (8.0, 1.0)].iter().enumerate() {
         let m = model(eta, 0.0, g0, f);
         let map = StroboscopicMap::new(&m, &method).expect("oscillatory shear");
@@ -180,20 +209,65 @@ pub(super) fn fig5de() -> FigureOutput {
                 .collect::<Vec<_>>()
                 .join("; ")
         ));
+        let mut around = false;
         for a in &t.attractors {
             let y0 = [a.alpha, a.theta_over_pi * PI];
             if let Ok(d) = map.dense(y0, a.period, 400) {
                 let x: Vec<f64> = d.y.iter().map(|y| y[1] / PI).collect();
                 let y: Vec<f64> = d.y.iter().map(|y| y[0]).collect();
-                let label = format!("({g0}, {eta})");
+                let label = format!("({g0}, {eta}), f_γ* = 0.25");
                 let centre = 0.5 * (a.theta_over_pi_range[0] + a.theta_over_pi_range[1]);
                 if reduce_theta_over_pi(centre * PI).abs() > 0.25 {
+                    around = true;
                     pe = pe.with(Series::line(label, x, y).color(k));
                 } else {
-                    pd = pd.with(Series::line(label, x, y).color(k));
+                    pd = pd.with(Series::line(label.replace(", f_γ* = 0.25", ""), x, y).color(k));
                 }
             }
         }
+        if !around {
+            // Panel (e) shows the cycle where this model has it: at the first of f = 0.5, 1, 2
+            // with a stable cycle around -pi/2, and the evidence gives its first
+            // destabilising bifurcation in decreasing f (the end of the second cycle).
+            let fc = second_cycle_bifurcation(eta, g0, &method, 0.01, &cycle_options());
+            let end = fc.first.as_ref().map_or_else(
+                || "no destabilising event found".to_string(),
+                |e| {
+                    let kind = match e {
+                        Event::Bifurcation(b) => format!("{:?}", b.kind),
+                        Event::Lost { reason, .. } => format!("lost: {reason:?}"),
+                        _ => "event".to_string(),
+                    };
+                    format!("{kind} at f = {}", fx(e.parameter(), 3))
+                },
+            );
+            let shown = [0.5, 1.0, 2.0].into_iter().find_map(|fe| {
+                let p = second_cycle_point(eta, g0, fe, &method)?;
+                let me = model(eta, 0.0, g0, fe);
+                let mape = StroboscopicMap::new(&me, &method).ok()?;
+                let d = mape.dense([p.state[0], p.state[1]], 1, 400).ok()?;
+                Some((fe, d))
+            });
+            match shown {
+                Some((fe, d)) => {
+                    pe = pe.with(
+                        Series::line(
+                            format!("({g0}, {eta}), f_γ* = {fe}"),
+                            d.y.iter().map(|y| y[1] / PI).collect(),
+                            d.y.iter().map(|y| y[0]).collect(),
+                        )
+                        .color(k),
+                    );
+                    elsewhere.push(format!("({g0},{eta}): none stable at f = 0.25; drawn at f = {fe}; the branch from there ends ({end})"));
+                }
+                None => elsewhere.push(format!(
+                    "({g0},{eta}): no stable cycle around -pi/2 at f = 0.25, 0.5, 1, 2"
+                )),
+            }
+        }
+    }
+    for n in &elsewhere {
+        pe = pe.note(n.clone());
     }
     let claims = vec![Claim::new(
         "Fig. 5d-e: two limit cycles coexist at f = 0.25 for (gamma_0, eta) = (3,1), (6,10), (8,1)",
@@ -201,12 +275,12 @@ pub(super) fn fig5de() -> FigureOutput {
         counts.join(", "),
         "f = 0.25, 16 initial angles at alpha = 0.325",
         counts.iter().all(|c| c.ends_with(": 2")),
-        format!("attractor search; the period-1 fixed points by multi-start Newton: {}. In this model the second cycle (around -pi/2) of (3,1) and (8,1) appears only above f = 0.25 (the saddle-node of Fig. 3b's construction, `vesicle fold --eta 1 --amplitude 3`: f = 0.364; amplitude 8: 0.980); at (6,10) the second fixed point is marginally unstable (|lambda| ~ 1: the dynamics at eta = 10 is nearly time-reversible)", fixed.join(" / ")),
+        format!("attractor search; the period-1 fixed points by multi-start Newton: {}. The second cycle (around -pi/2) in this model, continued down in f from where it is stable (panel e draws it there): {}. At (6,10) a second fixed point at 0.25 is marginally unstable (|lambda| ~ 1: the dynamics at eta = 10 is nearly time-reversible)", fixed.join(" / "), elsewhere.join("; ")),
     )];
     (
         Figure::new(
             "fig5de",
-            "Fig. 5d-e: trajectories of the limit cycles at f = 0.25",
+            "Fig. 5d-e: trajectories of the limit cycles at f = 0.25; panel (e) draws a cycle around -pi/2 at f = 0.25 where this model has one, else at the first of f = 0.5, 1, 2 where it is stable (labels give f; the figure JSON's panel notes say where each branch ends)",
             2,
         )
         .with(pd)

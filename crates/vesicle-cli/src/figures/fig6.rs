@@ -62,6 +62,36 @@ pub(super) fn fig6(tick: &(dyn Fn() + Sync)) -> FigureOutput {
             (lo.t_alpha_max - 0.25).abs() < 0.05 && lo.t_alpha_min.min(0.5 - lo.t_alpha_min) < 0.05 && (hi.t_alpha_max - 0.5).abs() < 0.07 && (hi.t_alpha_min - 0.25).abs() < 0.07,
             "extrema on 400 samples per period with parabolic refinement, window 0 <= t f <= 0.5",
         ));
+        // amplitudes above f ~ 0.1: peak-to-peak alpha and theta_max over the half period at
+        // the grid points from f = 0.1 up, against their value at f = 0.1
+        let above: Vec<&vesicle_ks::analysis::response::CycleMeasures> = ms
+            .iter()
+            .filter(|m| m.f >= 0.1 * (1.0 - 1e-9) && m.status == MeasureStatus::Ok)
+            .collect();
+        let amp_a = |m: &vesicle_ks::analysis::response::CycleMeasures| m.alpha_max - m.alpha_min;
+        let amp_t = |m: &vesicle_ks::analysis::response::CycleMeasures| m.theta_max;
+        let below: Vec<&vesicle_ks::analysis::response::CycleMeasures> = ms
+            .iter()
+            .filter(|m| m.f <= 0.01 * (1.0 + 1e-9) && m.status == MeasureStatus::Ok)
+            .collect();
+        if let (Some(first), Some(last), Some(low)) = (above.first(), above.last(), below.last()) {
+            let falls = above
+                .windows(2)
+                .all(|w| amp_a(w[1]) <= amp_a(w[0]) + 1e-6 && amp_t(w[1]) <= amp_t(w[0]) + 1e-6);
+            let (ra, rt) = (amp_a(last) / amp_a(first), amp_t(last) / amp_t(first));
+            let (la, lt) = (amp_a(first) / amp_a(low), amp_t(first) / amp_t(low));
+            claims.push(Claim::new(
+                "Sec. IV: the amplitudes of alpha and theta drop rapidly with increasing f at f >~ 0.1",
+                "rapid decrease at f >~ 0.1",
+                format!(
+                    "f = {} -> {}: alpha peak-to-peak x {}, theta_max x {}; from f = {} to {}: x {}, x {}",
+                    fx(first.f, 3), fx(last.f, 3), fx(ra, 3), fx(rt, 3), fx(low.f, 4), fx(first.f, 3), fx(la, 3), fx(lt, 3)
+                ),
+                &format!("gamma_0 = {g0}, eta = 1, TT-based cycle"),
+                falls && ra < 0.5 && rt < 0.5,
+                "the cycles of panels (a)-(b); agree = both amplitudes non-increasing (within 1e-6) on the grid from f = 0.1 up and below half their f = 0.1 value at the top of the grid (the factors over the decade below f = 0.1 show the contrast)",
+            ));
+        }
         let tmax_ok = ms
             .iter()
             .filter(|m| m.status == MeasureStatus::Ok)

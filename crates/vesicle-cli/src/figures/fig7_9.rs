@@ -81,14 +81,14 @@ pub(super) fn fig8(tick: &(dyn Fn() + Sync)) -> FigureOutput {
         |ms: &[CycleMeasures], g: fn(&CycleMeasures) -> f64| ms.iter().map(g).collect::<Vec<f64>>();
     let mut pa = Panel::new("(a) SW (10, 6): max / min α_D", "f_γ*", "α_D");
     let mut pb = Panel::new("(b) SW (10, 6): peak-to-peak θ", "f_γ*", "Δθ/π");
-    let mut pc = Panel::new(
-        "(c) TB (10, 8): max / min α_D and Δθ/π (right series)",
-        "f_γ*",
-        "α_D, Δθ/π /10",
-    );
-    for p in [&mut pa, &mut pb, &mut pc] {
+    let mut pc = Panel::new("(c) TB (10, 8): max / min α_D", "f_γ*", "α_D");
+    // the paper's inset of (c), as a panel of its own (log y: the half-turn steps show at
+    // both ends, from ~50 pi at f = 0.005 to below pi)
+    let mut pci = Panel::new("(c, inset) TB (10, 8): peak-to-peak θ", "f_γ*", "Δθ/π");
+    for p in [&mut pa, &mut pb, &mut pc, &mut pci] {
         p.log_x = true;
     }
+    pci.log_y = true;
     pa = pa
         .with(
             Series::line(
@@ -134,22 +134,18 @@ pub(super) fn fig8(tick: &(dyn Fn() + Sync)) -> FigureOutput {
         );
     pc = pc
         .with(Series::line("max α_D", freqs.clone(), col(&tb_up, |m| m.alpha_max)).color(1))
-        .with(Series::line("min α_D", freqs.clone(), col(&tb_up, |m| m.alpha_min)).color(1))
+        .with(Series::line("min α_D", freqs.clone(), col(&tb_up, |m| m.alpha_min)).color(0));
+    // increasing f as a line, decreasing f as points on top of it: where the sweeps agree
+    // the points sit on the line, where they differ both show
+    pci = pci
+        .with(Series::line("increasing f", freqs.clone(), col(&tb_up, |m| m.theta_ptp)).color(1))
         .with(
             Series::points(
-                "Δθ/π / 10, increasing",
+                "decreasing f",
                 freqs.clone(),
-                col(&tb_up, |m| m.theta_ptp / 10.0),
+                col(&tb_down, |m| m.theta_ptp),
             )
-            .color(2),
-        )
-        .with(
-            Series::points(
-                "Δθ/π / 10, decreasing",
-                freqs.clone(),
-                col(&tb_down, |m| m.theta_ptp / 10.0),
-            )
-            .color(3),
+            .color(0),
         );
     let differ = sw_up
         .iter()
@@ -184,7 +180,7 @@ pub(super) fn fig8(tick: &(dyn Fn() + Sync)) -> FigureOutput {
             "increasing-f sweep",
         ),
     ];
-    (Figure::new("fig8", "Fig. 8: frequency response of SW (10, 6) and TB (10, 8) cycles, increasing (solid) and decreasing (dashed) f", 3).with(pa).with(pb).with(pc), claims)
+    (Figure::new("fig8", "Fig. 8: frequency response of SW (10, 6) and TB (10, 8) cycles. (a), (b): increasing f (solid, red) and decreasing f (dashed, blue) sweeps; (c): max (red) and min (blue) of alpha_D on the increasing sweep; (c, inset): peak-to-peak theta, increasing f (red line) and decreasing f (blue points), log scale. Gaps: frequencies where a sweep's cycle did not converge or its trajectory failed", 2).with(pa).with(pb).with(pc).with(pci), claims)
 }
 
 pub(super) fn fig9(tick: &(dyn Fn() + Sync)) -> FigureOutput {

@@ -32,8 +32,13 @@ pub struct Claim {
     pub ours: String,
     /// The parameters.
     pub parameters: String,
-    /// Agreement within the printed precision.
+    /// Agreement within the printed precision (meaningless for a comparison).
     pub agree: bool,
+    /// A comparison, not a verdict: the row sets our number beside one the paper quotes
+    /// from another theory or experiment, which the paper does not claim the KS model
+    /// reproduces (no pass/fail; not counted in the agreement total).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub comparison: bool,
     /// Evidence / how it was computed.
     pub evidence: String,
 }
@@ -53,7 +58,31 @@ impl Claim {
             ours,
             parameters: parameters.into(),
             agree,
+            comparison: false,
             evidence: evidence.into(),
+        }
+    }
+
+    /// A comparison row (see [`Claim::comparison`]): `agree` is false and is not shown.
+    fn comparison(
+        statement: &str,
+        paper: &str,
+        ours: String,
+        parameters: &str,
+        evidence: impl Into<String>,
+    ) -> Self {
+        Self {
+            comparison: true,
+            ..Self::new(statement, paper, ours, parameters, false, evidence)
+        }
+    }
+
+    /// The verdict column of the report: `yes`, `**no**` or `comparison`.
+    pub fn verdict(&self) -> &'static str {
+        match (self.comparison, self.agree) {
+            (true, _) => "comparison",
+            (false, true) => "yes",
+            (false, false) => "**no**",
         }
     }
 }
