@@ -431,7 +431,14 @@ pub(super) fn fig2b() -> FigureOutput {
         .with(Series::line("KS theory", ok.iter().map(|p| p.0).collect(), th.clone()).color(1));
     let pi = Panel::new("(b, inset) vs Δ_S", "Δ_S", "θ/π")
         .with(Series::line("KS theory", deltas.clone(), th.clone()).color(1))
-        .with(Series::dashed("π/4 − 0.35 √Δ_S (paper)", deltas.clone(), line(0.35)).color(3))
+        .with(
+            Series::dashed(
+                "π/4 − 0.35 √Δ_S (perturbation theory / experiment fit)",
+                deltas.clone(),
+                line(0.35),
+            )
+            .color(3),
+        )
         .with(
             Series::dashed(
                 "π/4 − C_KS √Δ_S (exact KS limit)",
@@ -657,5 +664,40 @@ mod tests {
         assert!((c_ks_closed_form(1e-3) - c_ks()).abs() < 1e-5);
         let (a, ds) = spheroid(1.001);
         assert!((a.atan() / ds.sqrt() - c_ks()).abs() > 1e-5);
+    }
+
+    /// `-<omega>/gamma` in TT satisfies the KS kinematics it comes from: with
+    /// `cos 2 theta = 1/B` of the kernel's tumbling factor, `-1/2 + (1/2) f0 f1/B + f0 rate`
+    /// vanishes (rounding: terms of order one, 1e-14). A sphere-like shape tank-treads at the
+    /// vorticity 1/2 (error O(alpha^2) = 1e-8 at alpha = 1e-4, budget 1e-7), and the TT and
+    /// TB branches meet at B = 1 (both `<cos 2 theta>` are 1 there; at `1 -+ 1e-12` the TB
+    /// side is `sqrt(2e-12) = 1.4e-6` below, the TT side 1e-12: budget 1e-5).
+    #[test]
+    fn membrane_rate_follows_the_ks_kinematics() {
+        let a = PaperFitV09.alpha_rest();
+        for eta in [0.5, 1.0, 3.0, 5.0] {
+            let b = tumbling_factor(
+                &PaperFitV09,
+                Viscosities {
+                    eta_in: eta,
+                    eta_mb: 0.0,
+                },
+                a,
+            )
+            .value;
+            assert!(b > 1.0, "TT at eta {eta}");
+            let rate = mean_membrane_rate(a, eta, b);
+            let (f0a, f1a) = (f0(a).value, f1(a).value);
+            let dtheta = -0.5 + 0.5 * f0a * f1a / b + f0a * rate;
+            assert!(dtheta.abs() < 1e-14, "eta {eta}: {dtheta}");
+        }
+        let small = 1e-4;
+        let b = (1.0 + small * small) / (2.0 * small);
+        assert!((mean_membrane_rate(small, 1.0, b) - 0.5).abs() < 1e-7);
+        let (lo, hi) = (
+            mean_membrane_rate(a, 5.0, 1.0 + 1e-12),
+            mean_membrane_rate(a, 5.0, 1.0 - 1e-12),
+        );
+        assert!((lo - hi).abs() < 1e-5, "{lo} vs {hi}");
     }
 }
