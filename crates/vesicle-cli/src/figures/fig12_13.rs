@@ -594,29 +594,45 @@ fn reversibility_claims() -> Fallible<Vec<Claim>> {
     let method = default_method();
     let angles: Vec<f64> = (0..64).map(|k| PI * (-0.5 + k as f64 / 64.0)).collect();
     let mut claims = Vec::new();
-    // the largest one-period displacement over 64 angles, rigid and deformable, f = 0.02..0.5
+    // The largest one-period displacement over 64 angles, rigid and deformable. The rigid
+    // return is exact, but not its numerical image: the forward half-period contracts theta
+    // towards its stable angle by exp(-sqrt(B^2 - 1) gamma_0 / (pi f)) and the backward half
+    // expands by the inverse, amplifying the integrator's error of ~1e-7 per period (a
+    // period's ~10^2 steps at rtol 1e-10, with a factor 10 of margin) by that factor. The
+    // budget at f is 1e-7 times it; at f = 0.02 it is e^22 (the check says nothing there),
+    // so the rigid return is tested at f = 0.1 and 0.5, the deformable drift at all three.
     let mut rigid_worst = 0.0f64;
+    let mut rigid_ratio = 0.0f64; // drift / budget, worst over f
+    let mut budgets = Vec::new();
     let mut deformable_least = f64::INFINITY;
     for &f in &[0.02, 0.1, 0.5] {
         let rigid = model(Kind::Rigid, shear(f));
+        let amplification = ((rigid.b * rigid.b - 1.0).max(0.0).sqrt() / (PI * f)).exp();
+        let budget = 1e-7 * amplification;
         let map = StroboscopicMap::new(&rigid, &method).map_err(|e| e.to_string())?;
         let deformable = super::model(1.0, 0.0, 1.0, f);
         let dmap = StroboscopicMap::new(&deformable, &method).map_err(|e| e.to_string())?;
+        let mut drift = 0.0f64;
         for &t in &angles {
             let y = map.map([t]).map_err(|e| e.to_string())?;
-            rigid_worst = rigid_worst.max((y[0] - t).abs());
+            drift = drift.max((y[0] - t).abs());
             let a0 = PaperFitV09.alpha_rest();
             let d = dmap.map([a0, t]).map_err(|e| e.to_string())?;
             deformable_least = deformable_least.min((d[1] - t).abs().max((d[0] - a0).abs()));
+        }
+        if f >= 0.1 {
+            rigid_worst = rigid_worst.max(drift);
+            rigid_ratio = rigid_ratio.max(drift / budget);
+            budgets.push(format!("{budget:.1e} at f = {f}"));
         }
     }
     claims.push(Claim::new(
         "Sec. VII: the rigid (original) KS vesicle returns exactly to its angle after each period (time reversal), so it has no attractor at gamma_m = 0",
         "exact return",
-        format!("max |theta(t + 1/f) - theta(t)| = {rigid_worst:.1e} rad over 64 angles at f = 0.02, 0.1, 0.5; the deformable model (gamma_0 = 1, eta = 1, from the rest shape) moves by at least {deformable_least:.1e}"),
+        format!("max |theta(t + 1/f) - theta(t)| = {rigid_worst:.1e} rad over 64 angles at f = 0.1, 0.5 (budgets {}; largest drift/budget {rigid_ratio:.2}); the deformable model (gamma_0 = 1, eta = 1, from the rest shape) moves by at least {deformable_least:.1e} at f = 0.02, 0.1, 0.5", budgets.join(", ")),
         "rigid KS, eta_in = 1, gamma_0 = 1, gamma_m = 0",
-        rigid_worst < 1e-7 && deformable_least > 1e-4,
-        "one period of the stroboscopic map, DOP853 rtol 1e-10 atol 1e-12; agree = the rigid return within 1e-7 (the accumulated tolerance of a period's ~10^2 steps at 1e-10, with a factor 10 of margin) and the deformable start displaced by more than 1e-4 (reversibility broken by the shape equation)",
+        rigid_ratio <= 1.0 && deformable_least > 1e-4,
+        "one period of the stroboscopic map, DOP853 rtol 1e-10 atol 1e-12; agree = the rigid drift within 1e-7 x exp(sqrt(B^2-1) gamma_0/(pi f)) (a period's accumulated tolerance, amplified by the backward half-period's expansion; f = 0.02, where the factor is e^22, cannot test it) and the deformable start displaced by more than 1e-4 (reversibility broken by the shape equation)",
     ));
     // the leading Floquet multiplier of the TT-based cycle at f = 0.1 for decreasing gamma_0
     let amps = [1.0, 0.3, 0.1, 0.03];
