@@ -2,7 +2,8 @@
 # The project's test command, for a fresh machine of this kind (Rust from rustup, CPython 3.11,
 # PyPI reachable). In order, each step failing the run:
 #   1. the pinned Python reference environment (.venv, ci/setup-python.sh);
-#   2. formatting (`cargo fmt --check`) and lints (`cargo clippy --all-targets -D warnings`)
+#   2. formatting (`cargo fmt --check`), one feature set for build and test
+#      (`ci/check-features.sh`), and lints (`cargo clippy --all-targets -D warnings`)
 #      of the whole workspace, with the pyo3 bridge;
 #   3. the Python self-tests of the reference scripts (trajectories, and the independent
 #      analysis reference when present);
@@ -18,6 +19,9 @@ export CARGO_TERM_COLOR=never
 features="vesicle-cli/reference,vesicle-harness/reference"
 bash ci/setup-python.sh
 cargo fmt --all --check
+# `cargo build` and `cargo test` resolve every shared dependency with the same features, so the
+# dependency stack is compiled once (ci/check-features.sh says which declaration is missing)
+bash ci/check-features.sh
 cargo clippy --release --locked --workspace --all-targets --features "$features" -- -D warnings
 # the kernel builds without its default feature `parallel` (no rayon), and its docs are clean
 cargo check --release --locked -p vesicle-ks --no-default-features
