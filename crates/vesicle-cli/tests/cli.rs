@@ -515,3 +515,50 @@ fn initial_alpha_bounds_come_from_the_scenes_shape_functions() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--initial-alpha"));
 }
+
+/// `vesicle sweep` then `vesicle sweep plot DIR`: the figure lands in `DIR/_plot` (PNG, SVG,
+/// JSON), and the dataset directory holds nothing else that a Parquet dataset reader would
+/// take for data (`pyarrow.parquet.read_table(DIR)` skips names starting with `_` or `.`;
+/// a `plot/` folder made it fail on the figure's JSON).
+#[test]
+fn a_sweep_plot_stays_out_of_the_dataset() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("spec.json");
+    std::fs::write(
+        &spec,
+        r#"{"base": {"vesicle": {"reduced_volume": 0.9, "eta_in": 1.0, "shape": "deformable"},
+  "flow": {"mean": 1.0, "amplitude": 0.0, "frequency": 0.0}, "initial": {"alpha": 0.325, "theta": 0.0},
+  "time": {"end": 1.0, "samples": 2}, "integrator": {"method": "rk4", "dt": 0.01}},
+ "axes": [{"field": "vesicle.eta_in", "values": [1.0, 8.0]}, {"field": "flow.mean", "values": [0.5, 1.0]}],
+ "analysis": {"kind": "steady"}, "shard_size": 2}"#,
+    )
+    .unwrap();
+    let data = dir.path().join("out");
+    let data_s = data.to_str().unwrap();
+    let out = vesicle(&["sweep", spec.to_str().unwrap(), "--out", data_s]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = vesicle(&["sweep", "plot", data_s]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for ext in ["png", "svg", "json"] {
+        let figure = std::fs::read_dir(data.join("_plot"))
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .any(|e| e.path().extension().is_some_and(|x| x == ext));
+        assert!(figure, "no .{ext} in {}", data.join("_plot").display());
+    }
+    for entry in std::fs::read_dir(&data).unwrap() {
+        let name = entry.unwrap().file_name().into_string().unwrap();
+        assert!(
+            name.starts_with('_') || name.starts_with('.') || name.ends_with(".parquet"),
+            "{name} would be read as part of the dataset"
+        );
+    }
+}

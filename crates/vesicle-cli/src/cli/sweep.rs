@@ -41,7 +41,8 @@ enum SweepAction {
         /// Result column that colours the points (default: the class, phase or event type).
         #[arg(long)]
         color: Option<String>,
-        /// Where to write the figure (default: DIR/plot).
+        /// Where to write the figure (default: DIR/_plot; the leading underscore keeps it out
+        /// of the dataset, so `pyarrow.parquet.read_table(DIR)` still reads only the shards).
         #[arg(long)]
         out: Option<PathBuf>,
     },
@@ -216,7 +217,7 @@ fn plot(dir: &Path, color: Option<&str>, out: Option<&Path>) -> Result<(), Failu
     for (i, (label, (x, y))) in groups.into_iter().enumerate() {
         panel = panel.with(Series::points(label, x, y).color(i));
     }
-    let out = out.map(PathBuf::from).unwrap_or_else(|| dir.join("plot"));
+    let out = out.map(PathBuf::from).unwrap_or_else(|| dir.join("_plot"));
     std::fs::create_dir_all(&out)
         .map_err(|e| Failure::invalid(format!("cannot create {}: {e}", out.display())))?;
     let caption = format!(
