@@ -120,14 +120,35 @@ fn describe(method: &Method, rtol: f64, atol: f64, upper: bool) -> String {
     }
 }
 
-/// Estimated steps of `scene.run()` followed by [`estimate`] (its check run, at `dt/2` or
-/// `rtol/10`, on the same stops), the figure a caller compares with its work bound
-/// ([`super::work::check`]) before running.
-pub fn work(scene: &Scene) -> f64 {
-    let (check, ..) = check_method(scene.method());
+/// The work bound of `scene.run()`, followed by [`estimate`] when `with_check` (its check
+/// run, at `dt/2` or `rtol/10`, on the same stops): `Err` when the estimated steps exceed
+/// `limit` ([`super::work::check`]). One message for `vesicle run` and the Python `run`.
+pub fn check_work(
+    scene: &Scene,
+    limit: f64,
+    with_check: bool,
+) -> Result<(), super::work::WorkExceeded> {
     let spec = scene.spec();
-    super::work::scene_run(scene)
-        + super::work::integration(&check, super::work::scene_rate(scene), spec.time.end, 0.0)
+    let mut estimate = super::work::scene_run(scene);
+    if with_check {
+        let (check, ..) = check_method(scene.method());
+        estimate +=
+            super::work::integration(&check, super::work::scene_rate(scene), spec.time.end, 0.0);
+    }
+    super::work::check(
+        estimate,
+        limit,
+        format!(
+            "`run` to t = {} with {} {}",
+            crate::error::short(spec.time.end),
+            scene.method().name(),
+            if with_check {
+                "and its accuracy check"
+            } else {
+                "without its accuracy check"
+            }
+        ),
+    )
 }
 
 /// Runs the check of `scene` (whose run gave `traj`) and compares.

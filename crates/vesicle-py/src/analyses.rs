@@ -65,7 +65,7 @@ fn document<'py>(
         Err(DocError::Invalid(m)) => Err(PyValueError::new_err(m)),
         Err(DocError::Scene(e)) => Err(scene_error(&e)),
         Err(DocError::Integrate(e)) => Err(integrate_error(py, &e, None)),
-        Err(DocError::Work(e)) => Err(work_error(py, &e)),
+        Err(DocError::Work(e)) => Err(work_error(py, &e, "")),
     }
 }
 

@@ -2,9 +2,7 @@
 //! pool; each scene is integrated independently, so the results (in input order) are the same
 //! bits for any number of threads.
 
-use crate::errors::{
-    guard, integrate_error, work_error, work_limit, AccuracyWarning, Panic, WorkLimitError,
-};
+use crate::errors::{guard, integrate_error, work_error, work_limit, AccuracyWarning, Panic};
 use crate::scene::PyScene;
 use crate::trajectory::PyTrajectory;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -13,32 +11,12 @@ use pyo3::types::PyList;
 use rayon::prelude::*;
 use vesicle_ks::error::IntegrateError;
 use vesicle_ks::scene::accuracy::{self, Accuracy};
-use vesicle_ks::scene::{work, Scene, Trajectory};
+use vesicle_ks::scene::{Scene, Trajectory};
 
 /// A run and its error estimate, or its failure with the advice of
 /// [`accuracy::instability_hint`].
 type Outcome =
     Result<Result<(Trajectory, Option<Accuracy>), (IntegrateError, Option<String>)>, Panic>;
-
-/// The work bound of a run (with its accuracy check when asked for): `Err` with the
-/// `WorkLimitError` when the estimate exceeds `limit`.
-fn check_work(py: Python<'_>, scene: &Scene, limit: f64, check: bool) -> PyResult<()> {
-    let (estimate, what) = if check {
-        (accuracy::work(scene), "and its accuracy check")
-    } else {
-        (work::scene_run(scene), "(accuracy=False)")
-    };
-    work::check(
-        estimate,
-        limit,
-        format!(
-            "`run` to t = {} with {} {what}",
-            vesicle_ks::error::short(scene.spec().time.end),
-            scene.method().name()
-        ),
-    )
-    .map_err(|e| work_error(py, &e))
-}
 
 /// Runs `scene` and, when `check`, its accuracy check ([`accuracy::estimate`]), exactly as
 /// `vesicle run` does; a failure carries the instability advice the CLI appends.
@@ -88,7 +66,8 @@ pub fn run_scene(
 ) -> PyResult<PyTrajectory> {
     let py = scene.py();
     let inner = &scene.get().inner;
-    check_work(py, inner, work_limit(max_work)?, accuracy)?;
+    accuracy::check_work(inner, work_limit(max_work)?, accuracy)
+        .map_err(|e| work_error(py, &e, ""))?;
     let outcome = py.detach(|| run_checked(inner, accuracy));
     to_python(py, outcome, scene)
 }
@@ -171,16 +150,8 @@ pub fn run_many<'py>(
                 e
             }
         })?;
-        check_work(py, &scene.get().inner, limit, accuracy).map_err(|e| {
-            let message = format!("scenes[{i}]: {}", e.value(py));
-            let err = WorkLimitError::new_err(message);
-            for key in ["estimate", "limit"] {
-                if let Ok(v) = e.value(py).getattr(key) {
-                    let _ = err.value(py).setattr(key, v);
-                }
-            }
-            err
-        })?;
+        accuracy::check_work(&scene.get().inner, limit, accuracy)
+            .map_err(|e| work_error(py, &e, &format!("scenes[{i}]: ")))?;
         objects.push(scene);
     }
     let kernel: Vec<&vesicle_ks::scene::Scene> = objects.iter().map(|s| &s.get().inner).collect();

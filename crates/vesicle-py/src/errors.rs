@@ -63,11 +63,12 @@ pub fn work_limit(max_work: Option<f64>) -> PyResult<f64> {
     }
 }
 
-/// [`WorkExceeded`] as `WorkLimitError`, its message naming the Python keyword.
-pub fn work_error(py: Python<'_>, e: &WorkExceeded) -> PyErr {
-    let message = e
-        .to_string()
-        .replace("`--max-work STEPS` on the command line", "max_work=STEPS");
+/// [`WorkExceeded`] as `WorkLimitError`, its message (after `prefix`, e.g. `scenes[3]: `)
+/// naming the Python keyword.
+pub fn work_error(py: Python<'_>, e: &WorkExceeded, prefix: &str) -> PyErr {
+    let message = prefix.to_string()
+        + &e.to_string()
+            .replace("`--max-work STEPS` on the command line", "max_work=STEPS");
     let err = WorkLimitError::new_err(message);
     let value = err.value(py);
     match value

@@ -466,15 +466,7 @@ fn dispatch(command: Command, limit: f64) -> Result<(), Failure> {
             output::check_out(out.as_deref())?;
             let scene = overrides.scene(&scene)?;
             // The run and its accuracy check (the same run at dt/2 or rtol/10).
-            work::check(
-                accuracy::work(&scene),
-                limit,
-                format!(
-                    "`run` to t = {} with {} and its accuracy check",
-                    vesicle_ks::error::short(scene.spec().time.end),
-                    scene.method().name()
-                ),
-            )?;
+            accuracy::check_work(&scene, limit, true)?;
             let traj = scene.run().map_err(|e| {
                 let hint = accuracy::instability_hint(&scene, &e);
                 let mut f = Failure::from(e);
