@@ -37,6 +37,15 @@
 //! a branch point are told apart by the tangent: at a fold its `p` component changes sign.
 //! `det S - 1` also vanishes at a *neutral saddle* (real multipliers `mu, 1/mu`), which is
 //! no bifurcation and is not reported.
+//!
+//! **Neutral stretches** (maps). Where a multiplier lies within `neutral_tol` of the unit
+//! circle, stability is not decided by the map's integration error, and near a
+//! conservative map (the rigid limit, `eta_in -> infinity`, where every angle returns after
+//! a period and a multiplier is `1` identically) the test functions change sign in that
+//! error, step after step. Such accepted points are reported as one [`Event::Neutral`] per
+//! contiguous stretch, and a sign change between two neutral points is counted there and
+//! never located as a bifurcation. A sign change with one end outside the band is real
+//! and is located as usual.
 
 use super::error::AnalysisError;
 use super::fixed_points::{apply_map, MapKind};
@@ -217,6 +226,10 @@ pub struct ContinuationOptions {
     /// [`BranchResult::first_destabilising`] reports), instead of following the unstable
     /// branch on.
     pub stop_when_destabilised: bool,
+    /// A map point with a multiplier `mu` such that `| |mu| - 1 | <= neutral_tol` is neutral
+    /// (module docs): its stability and the sign of its test functions are within the map's
+    /// error.
+    pub neutral_tol: f64,
 }
 
 impl Default for ContinuationOptions {
@@ -226,7 +239,11 @@ impl Default for ContinuationOptions {
     /// every tolerance that uses it; `max_multiplier = 1e3`: the integration error of one
     /// application (about `1e-12` relative at DOP853 rtol 1e-10 on these smooth periods)
     /// times `|mu|` stays below `residual_tol`; a tangent turn of at most 0.3 rad keeps the predictor
-    /// within `ds^2 kappa / 2` of the branch for curvatures `kappa ~ 0.3/ds`.
+    /// within `ds^2 kappa / 2` of the branch for curvatures `kappa ~ 0.3/ds`;
+    /// `neutral_tol = 1e-6`, the attractor search's
+    /// ([`super::attractors::AttractorOptions::neutral_tol`]): four orders above the
+    /// multipliers' error (the variational equations at DOP853 rtol 1e-10, about `1e-10`), and
+    /// a cycle that close to neutral needs `> 1e6` periods to attract.
     fn default() -> Self {
         Self {
             initial_step: -0.02,
@@ -242,6 +259,7 @@ impl Default for ContinuationOptions {
             locate_tol: 1e-7,
             max_multiplier: 1e3,
             stop_when_destabilised: false,
+            neutral_tol: 1e-6,
         }
     }
 }
@@ -344,6 +362,21 @@ pub enum Event {
         /// Why.
         reason: LostReason,
     },
+    /// A stretch of accepted map points, in order of travel, each with a multiplier within
+    /// `neutral_tol` of the unit circle (module docs): not a bifurcation, and no bifurcation
+    /// is located inside it.
+    Neutral {
+        /// The physical parameter of its first point.
+        from: f64,
+        /// ... and of its last.
+        to: f64,
+        /// Its accepted points.
+        points: usize,
+        /// Sign changes of the test functions between its points, left unlocated.
+        unresolved_sign_changes: usize,
+        /// The smallest `| |mu| - 1 |` over it.
+        closest: f64,
+    },
 }
 
 impl Event {
@@ -352,6 +385,7 @@ impl Event {
         match self {
             Event::Bifurcation(b) => b.parameter,
             Event::Lost { parameter, .. } => *parameter,
+            Event::Neutral { from, .. } => *from,
         }
     }
 }
@@ -398,8 +432,61 @@ impl BranchResult {
         self.events.iter().find(|e| match e {
             Event::Bifurcation(b) => b.stable_before && !b.stable_after,
             Event::Lost { stable, .. } => *stable,
+            Event::Neutral { .. } => false,
         })
     }
+
+    /// The first neutral stretch ([`Event::Neutral`]), if any.
+    pub fn first_neutral(&self) -> Option<&Event> {
+        self.events
+            .iter()
+            .find(|e| matches!(e, Event::Neutral { .. }))
+    }
+}
+
+/// `| |mu| - 1 |` of the multiplier closest to the unit circle (maps), `None` for a flow
+/// (its Jacobian is analytic: the sign of its test functions is exact to rounding).
+fn neutral_distance(stability: &[[f64; 2]; 2], spectrum: Spectrum) -> Option<f64> {
+    (spectrum != Spectrum::Flow).then(|| {
+        eigenvalues(stability)
+            .iter()
+            .map(|e| (e.0.hypot(e.1) - 1.0).abs())
+            .fold(f64::INFINITY, f64::min)
+    })
+}
+
+/// Adds the point at `parameter` with neutral distance `d` to the open neutral stretch (the
+/// last event, when `open`), or starts one; returns whether the point is neutral.
+fn record_neutral(
+    events: &mut Vec<Event>,
+    open: bool,
+    parameter: f64,
+    d: Option<f64>,
+    tol: f64,
+) -> bool {
+    let Some(d) = d.filter(|d| *d <= tol) else {
+        return false;
+    };
+    match events.last_mut() {
+        Some(Event::Neutral {
+            to,
+            points,
+            closest,
+            ..
+        }) if open => {
+            *to = parameter;
+            *points += 1;
+            *closest = closest.min(d);
+        }
+        _ => events.push(Event::Neutral {
+            from: parameter,
+            to: parameter,
+            points: 1,
+            unresolved_sign_changes: 0,
+            closest: d,
+        }),
+    }
+    true
 }
 
 type X = [f64; 3];
@@ -678,6 +765,13 @@ pub fn continue_branch<B: Branch + ?Sized>(
     let mut t = tangent(&e.rows, &[0.0, 0.0, dir]);
     let mut tst = tests(&e.stability, spectrum);
     result.points.push(point(problem, &x, &e));
+    let mut neutral = record_neutral(
+        &mut result.events,
+        false,
+        problem.physical(x[2]),
+        neutral_distance(&e.stability, spectrum),
+        opts.neutral_tol,
+    );
     let mut ds = opts.initial_step.abs().clamp(opts.min_step, opts.max_step);
     let lost = |result: &mut BranchResult, x: &X, stable: bool, reason: LostReason| {
         result.events.push(Event::Lost {
@@ -726,6 +820,9 @@ pub fn continue_branch<B: Branch + ?Sized>(
             return result;
         };
         let tn_tests = tests(&en.stability, spectrum);
+        let dn = neutral_distance(&en.stability, spectrum);
+        // Both ends neutral: sign changes between them are the map's error (module docs).
+        let unresolved = neutral && dn.is_some_and(|d| d <= opts.neutral_tol);
         // Sign changes of the test functions between x and xn, located in order.
         let mut found: Vec<Bifurcation> = Vec::new();
         for which in [Which::Fold, Which::Flip, Which::Neimark] {
@@ -734,6 +831,16 @@ pub fn continue_branch<B: Branch + ?Sized>(
                 continue;
             }
             if spectrum == Spectrum::Flow && which == Which::Flip {
+                continue;
+            }
+            if unresolved {
+                if let Some(Event::Neutral {
+                    unresolved_sign_changes,
+                    ..
+                }) = result.events.last_mut()
+                {
+                    *unresolved_sign_changes += 1;
+                }
                 continue;
             }
             let located = locate(problem, &x, &t, ds, (ga, gb), (&xn, &en), which, opts);
@@ -770,9 +877,18 @@ pub fn continue_branch<B: Branch + ?Sized>(
             };
             d(a).total_cmp(&d(b))
         });
+        let located = !found.is_empty();
         result
             .events
             .extend(found.into_iter().map(Event::Bifurcation));
+        // A located event between two points closes the stretch before it.
+        neutral = record_neutral(
+            &mut result.events,
+            neutral && !located,
+            problem.physical(xn[2]),
+            dn,
+            opts.neutral_tol,
+        );
         if opts.stop_when_destabilised && result.first_destabilising().is_some() {
             result.points.push(point(problem, &xn, &en));
             result.end = BranchEnd::Destabilised;
@@ -866,6 +982,91 @@ mod tests {
         }
     }
 
+    /// A map family with the fixed point `y = 0` for every `p` and the diagonal multipliers
+    /// `mu(p)` and `1/2`: `F = (S - I) y`.
+    struct DiagonalMap(fn(f64) -> f64);
+    impl Branch for DiagonalMap {
+        fn evaluate(&self, y: [f64; 2], p: f64) -> Result<Linearization, AnalysisError> {
+            let s = [[(self.0)(p), 0.0], [0.0, 0.5]];
+            let jacobian = [[s[0][0] - 1.0, 0.0], [0.0, -0.5]];
+            Ok(Linearization {
+                residual: [jacobian[0][0] * y[0], -0.5 * y[1]],
+                jacobian,
+                stability: s,
+            })
+        }
+        fn spectrum(&self) -> Spectrum {
+            Spectrum::PeriodMap
+        }
+    }
+
+    /// The located bifurcations of a branch, in order.
+    fn bifurcations(r: &BranchResult) -> Vec<&Bifurcation> {
+        r.events
+            .iter()
+            .filter_map(|e| match e {
+                Event::Bifurcation(b) => Some(b),
+                _ => None,
+            })
+            .collect()
+    }
+
+    fn map_opts() -> ContinuationOptions {
+        ContinuationOptions {
+            initial_step: 0.01,
+            max_step: 0.02,
+            alpha_bounds: (f64::NEG_INFINITY, f64::INFINITY),
+            p_bounds: (-1.0, 1.0),
+            ..ContinuationOptions::default()
+        }
+    }
+
+    /// A multiplier that wanders `1e-9` about 1 (a conservative map seen through its
+    /// integration error) changes the sign of `det(S - I)` about 30 times on `p in [0, 1]`:
+    /// one neutral stretch over the whole branch, every sign change counted there, and no
+    /// bifurcation reported.
+    #[test]
+    fn a_neutral_multiplier_is_one_stretch_not_a_string_of_branch_points() {
+        let b = DiagonalMap(|p| 1.0 + 1e-9 * (100.0 * p).sin());
+        let r = continue_branch(&b, [0.0, 0.0], -0.5, &map_opts());
+        assert_eq!(r.end, BranchEnd::ParameterBound);
+        assert_eq!(r.events.len(), 1, "{:?}", r.events);
+        match r.events[0] {
+            Event::Neutral {
+                from,
+                to,
+                points,
+                unresolved_sign_changes,
+                closest,
+            } => {
+                assert_eq!(from, -0.5);
+                assert!(to >= 1.0, "{to}");
+                assert_eq!(points, r.points.len());
+                // 100 p / pi ~ 48 zeros of the sine on [-0.5, 1]; steps of up to 0.02 miss
+                // none of them (half-period 0.031), but the count is that of accepted steps
+                // with a sign change: at least half.
+                assert!(unresolved_sign_changes >= 24, "{unresolved_sign_changes}");
+                assert!(closest <= 1e-9);
+            }
+            ref e => panic!("{e:?}"),
+        }
+        assert!(r.first_destabilising().is_none());
+    }
+
+    /// A multiplier crossing 1 with a finite speed (`mu = 1 + 0.1 p`) is a branch point,
+    /// located at `p = 0` to `locate_tol`, even though points near it are within
+    /// `neutral_tol`: one end of the bracket is outside the band.
+    #[test]
+    fn a_real_crossing_of_one_is_still_located() {
+        let b = DiagonalMap(|p| 1.0 + 0.1 * p);
+        let r = continue_branch(&b, [0.0, 0.0], -0.5, &map_opts());
+        let found = bifurcations(&r);
+        assert_eq!(found.len(), 1, "{:?}", r.events);
+        assert_eq!(found[0].kind, BifurcationKind::BranchPoint);
+        assert!(found[0].parameter.abs() < 1e-6, "{:?}", found[0]);
+        assert!(found[0].stable_before && !found[0].stable_after);
+    }
+
     /// The fold of `mu = x^2` is at mu = 0 exactly; located to `locate_tol = 1e-7` in
     /// arclength, `|mu| < 1e-6` allows for the secant's last bracket; the stable node
     /// (x > 0) is followed down to the fold and becomes the saddle after it.
@@ -881,14 +1082,7 @@ mod tests {
             ..ContinuationOptions::default()
         };
         let r = continue_branch(&b, [0.7, 0.0], 0.49, &opts);
-        let folds: Vec<&Bifurcation> = r
-            .events
-            .iter()
-            .filter_map(|e| match e {
-                Event::Bifurcation(b) => Some(b),
-                _ => None,
-            })
-            .collect();
+        let folds = bifurcations(&r);
         assert_eq!(folds.len(), 1, "{:?}", r.events);
         assert_eq!(folds[0].kind, BifurcationKind::Fold);
         assert!(folds[0].parameter.abs() < 1e-6, "{:?}", folds[0]);

@@ -123,6 +123,12 @@ pub enum EdgeStatus {
         /// Last frequency reached.
         frequency: f64,
     },
+    /// The locked cycle is neutral (a multiplier within `neutral_tol` of the unit circle)
+    /// from this frequency on: no edge can be located within the map's error.
+    Neutral {
+        /// First frequency of the neutral stretch.
+        frequency: f64,
+    },
     /// The branch went on to the end of the search interval without an event.
     NoEvent {
         /// How it ended.
@@ -138,6 +144,12 @@ impl std::fmt::Display for EdgeStatus {
                 write!(f, "{kind:?} at f = {frequency:.6} before any fold")
             }
             EdgeStatus::Lost { frequency } => write!(f, "branch lost at f = {frequency:.6}"),
+            EdgeStatus::Neutral { frequency } => {
+                write!(
+                    f,
+                    "neutral (a multiplier on the unit circle) from f = {frequency:.6}"
+                )
+            }
             EdgeStatus::NoEvent { end } => write!(f, "no event before {end:?}"),
         }
     }
@@ -216,6 +228,9 @@ pub fn locking_window<M: VectorField<2>, I: Integrator + Sync>(
                     frequency: e.parameter,
                 },
             ),
+            Some(Event::Neutral { from, .. }) => {
+                (None, f64::NAN, EdgeStatus::Neutral { frequency: *from })
+            }
             Some(ev) => (
                 None,
                 f64::NAN,

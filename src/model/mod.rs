@@ -10,11 +10,13 @@
 //!   `B = B(alpha_0)` constant, only `theta` evolves;
 //! * [`FixedShape::jeffery`]: the solid ellipsoid, `B = f0 f1` (`eta_in -> infinity`).
 
+pub mod clock;
 pub mod geometry;
 pub mod quasi_spherical;
 pub mod shape;
 pub mod shear;
 
+pub use clock::{Clock, Clocked};
 pub use geometry::EllipsoidFamily;
 pub use shape::{PaperFitV09, ShapeFunctions, WithSlope};
 pub use shear::ShearProtocol;

@@ -153,6 +153,16 @@ pub fn check_work(
 
 /// Runs the check of `scene` (whose run gave `traj`) and compares.
 pub fn estimate(scene: &Scene, traj: &Trajectory) -> Accuracy {
+    estimate_with(scene, traj, |m| scene.run_with(m))
+}
+
+/// [`estimate`] with the check run made by `run` (given the check's integrator), e.g.
+/// [`Scene::run_clocked`] for a progress display.
+pub fn estimate_with(
+    scene: &Scene,
+    traj: &Trajectory,
+    run: impl FnOnce(&Method) -> Result<Trajectory, crate::error::IntegrateError>,
+) -> Accuracy {
     let (method, check, factor, upper_bound) = check_method(scene.method());
     let mut acc = Accuracy {
         check,
@@ -161,7 +171,7 @@ pub fn estimate(scene: &Scene, traj: &Trajectory) -> Accuracy {
         upper_bound,
         warnings: Vec::new(),
     };
-    let other = match scene.run_with(&method) {
+    let other = match run(&method) {
         Ok(t) => t,
         Err(e) => {
             acc.warnings.push(format!(
@@ -297,5 +307,41 @@ mod tests {
         let tight = jeffery(1.0, r#"{"method": "dop853", "rtol": 1e-14, "atol": 1e-16}"#);
         let acc = estimate(&tight, &tight.run().unwrap());
         assert!(acc.upper_bound && acc.warnings.is_empty(), "{acc:?}");
+    }
+
+    /// The progress clock changes nothing: [`Scene::run_clocked`] gives the run's and the
+    /// check's trajectories bit for bit (adaptive dop853 and fixed-step rk4, on the deformable
+    /// model through the JSON of a scene), and the clock ends at the last output time (the
+    /// last stage of the last step lands on it).
+    #[test]
+    fn a_clocked_run_is_the_run() {
+        use crate::model::Clock;
+        for integrator in [
+            r#"{"method": "dop853", "rtol": 1e-8, "atol": 1e-10}"#,
+            r#"{"method": "rk4", "dt": 0.01}"#,
+        ] {
+            let text = format!(
+                r#"{{"vesicle": {{"reduced_volume": 0.9, "eta_in": 5.0, "shape": "deformable"}},
+                    "flow": {{"mean": 0.0, "amplitude": 2.0, "frequency": 0.1}},
+                    "initial": {{"alpha": 0.3, "theta": 0.1}},
+                    "time": {{"end": 25.0, "samples": 26}},
+                    "integrator": {integrator}}}"#
+            );
+            let scene = Scene::new(SceneFile::parse(&text, "test").unwrap()).unwrap();
+            let plain = scene.run().unwrap();
+            let clock = Clock::new();
+            let clocked = scene.run_clocked(scene.method(), &clock).unwrap();
+            // Everything but the wall time.
+            let bits = |t: &Trajectory| {
+                let mut v = serde_json::to_value(t).unwrap();
+                v["stats"]["wall_seconds"] = serde_json::Value::Null;
+                v.to_string()
+            };
+            assert_eq!(bits(&plain), bits(&clocked));
+            assert_eq!(clock.time(), 25.0);
+            let acc = estimate(&scene, &plain);
+            let acc_clocked = estimate_with(&scene, &plain, |m| scene.run_clocked(m, &clock));
+            assert_eq!(format!("{acc:?}"), format!("{acc_clocked:?}"));
+        }
     }
 }

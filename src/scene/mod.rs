@@ -23,8 +23,8 @@ pub use registry::{ModelInfo, ShapeKind, MODELS};
 use crate::error::{IntegrateError, SceneError};
 use crate::integrate::{Direction, Event, EventKind, Method, Samples, Solution, Stats};
 use crate::model::{
-    Deformable, EllipsoidFamily, FixedShape, PaperFitV09, ShapeFunctions, ShearProtocol,
-    VectorField, Viscosities,
+    Clock, Clocked, Deformable, EllipsoidFamily, FixedShape, PaperFitV09, ShapeFunctions,
+    ShearProtocol, VectorField, Viscosities,
 };
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -551,8 +551,33 @@ impl Scene {
         self.run_with(&self.method)
     }
 
+    /// Integrates the scene with `method` as [`Scene::run_with`] does, recording each
+    /// right-hand-side evaluation time in `clock` for a progress display on another thread
+    /// ([`crate::model::Clocked`]): the same steps and the same result, bit for bit.
+    pub fn run_clocked(
+        &self,
+        method: &Method,
+        clock: &Clock,
+    ) -> Result<Trajectory, IntegrateError> {
+        crate::with_model!(self, |model, y0| self.run_field(
+            &Clocked { model, clock },
+            y0,
+            method
+        ))
+    }
+
     /// Integrates the scene with another integrator.
     pub fn run_with(&self, method: &Method) -> Result<Trajectory, IntegrateError> {
+        crate::with_model!(self, |model, y0| self.run_field(model, y0, method))
+    }
+
+    /// The run of [`Scene::run_with`] on a given field (the scene's model, or it wrapped).
+    fn run_field<const N: usize, M: VectorField<N>>(
+        &self,
+        model: &M,
+        y0: [f64; N],
+        method: &Method,
+    ) -> Result<Trajectory, IntegrateError> {
         if self.spec.noise.is_some() {
             return Err(IntegrateError::InvalidSetting {
                 field: "noise",
@@ -562,15 +587,9 @@ impl Scene {
         }
         let shear = self.spec.shear();
         if self.output == OutputMode::Exact && self.events.is_empty() {
-            return crate::with_model!(self, |model, y0| run_model(
-                model,
-                y0,
-                method,
-                &self.times,
-                &shear
-            ));
+            return run_model(model, y0, method, &self.times, &shear);
         }
-        let mut traj = crate::with_model!(self, |model, y0| run_model_dense(
+        let mut traj = run_model_dense(
             model,
             y0,
             method,
@@ -578,7 +597,7 @@ impl Scene {
             &shear,
             self.output,
             &self.events,
-        ))?;
+        )?;
         for hit in &mut traj.events {
             hit.kind = self.spec.events[hit.event].kind;
         }

@@ -727,10 +727,47 @@ fn rk4_domain_exit_names_step_instability() {
     assert!(stderr(&out).contains("smaller dt"), "{}", stderr(&out));
 }
 
+/// The issue's `fold --eta 1e6 --amplitude 6` (exit 0, `"frequency": null`, or a branch
+/// point at f = 0.2518 in another build): at eta = 1e6 the shape barely moves and the map is
+/// nearly the rigid one, whose angle returns exactly after a period, so the cycle has a
+/// multiplier within `1e-12` of 1 and `det(DP - I)` changes sign in the integration error.
+/// That is the documented `neutral` outcome, with the stretch in the document, a null
+/// frequency and a note.
+#[test]
+fn fold_on_a_neutral_cycle_says_neutral() {
+    let out = vesicle(&[
+        "fold",
+        "--eta",
+        "1e6",
+        "--amplitude",
+        "6",
+        "--max-work",
+        "2e8",
+    ]);
+    assert_exit(&out, 0, "neutral");
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(doc["outcome"], "neutral", "{doc}");
+    assert!(doc["frequency"].is_null());
+    assert_eq!(doc["neutral"]["event"], "neutral");
+    assert!(doc["neutral"]["closest"].as_f64().unwrap() <= 1e-6);
+}
+
+/// `--help` states the work bound's default as the code has it (it said 1e9 while the bound
+/// was 1e8).
+#[test]
+fn help_states_the_default_work_bound() {
+    let out = vesicle(&["--help"]);
+    assert_exit(&out, 0, "");
+    let help = String::from_utf8_lossy(&out.stdout);
+    let default = format!(
+        "default {}",
+        vesicle_ks::error::short(vesicle_ks::scene::work::DEFAULT_MAX_WORK)
+    );
+    assert!(help.contains(&default), "{help}");
+}
+
 /// `fold` with nothing found is a documented outcome (`no_second_cycle` or
-/// `no_event_down_to_f_min`) with a note on stderr, not a silent `"frequency": null`. The
-/// issue's `--eta 1e6 --amplitude 6` now finds a branch point (f = 0.2518) since the
-/// continuation reports branch points, so the nothing-found case is `--eta 20 --amplitude 1`.
+/// `no_event_down_to_f_min`) with a note on stderr, not a silent `"frequency": null`.
 #[test]
 fn fold_with_nothing_found_says_so() {
     let out = vesicle(&["fold", "--eta", "20", "--amplitude", "1"]);

@@ -85,7 +85,7 @@ pub fn run_scene(
 ///
 /// Raises ValueError for an invalid scene (the CLI's message, naming the field and its
 /// allowed range), vesicle_ks.WorkLimitError (a ValueError) when the estimated work exceeds
-/// max_work integrator steps (default 1e9, a few minutes), TypeError for something that is
+/// max_work integrator steps (default 1e8, a few minutes), TypeError for something that is
 /// not a scene, and vesicle_ks.IntegrationError (a RuntimeError with attributes t, state,
 /// kind, reason) when the integration fails numerically.
 #[pyfunction]

@@ -35,7 +35,7 @@ pyo3::create_exception!(
     pyo3::exceptions::PyValueError,
     "The estimated work of a call exceeds its bound (the CLI's exit code 2): every call \
      estimates its work from its inputs, in integrator steps, before it starts, and refuses \
-     more than max_work (default 1e9, a few minutes). Pass a larger max_work= to run it anyway.\n\n\
+     more than max_work (default 1e8, a few minutes). Pass a larger max_work= to run it anyway.\n\n\
      Attributes:\n\
      - estimate: the estimated work (integrator steps)\n\
      - limit: the bound it exceeds"

@@ -429,23 +429,30 @@ pub fn fold(eta: f64, amplitude: f64, precision: f64, limit: f64) -> Result<Valu
     let found = second_cycle_bifurcation(eta, amplitude, &method, FOLD_F_MIN, &opts);
     // Nothing found is its own outcome (an answer about the parameters, not a failure): no
     // second cycle at f = 0.25..2, or no destabilising event along its branch down to f = 0.001.
-    let outcome = match (&found.branch, found.frequency()) {
-        (_, Some(_)) => "found",
-        (None, None) => "no_second_cycle",
-        (Some(_), None) => "no_event_down_to_f_min",
+    // A neutral stretch before the first destabilising event (or with none) means that the
+    // cycle's stability is within the map's error there: nothing after it can be trusted.
+    let neutral = found.branch.as_ref().and_then(|b| b.branch.first_neutral());
+    let outcome = match (&found.branch, found.frequency(), neutral) {
+        (_, Some(f), Some(n)) if n.parameter() > f => "neutral",
+        (_, Some(_), _) => "found",
+        (None, None, _) => "no_second_cycle",
+        (Some(_), None, Some(_)) => "neutral",
+        (Some(_), None, None) => "no_event_down_to_f_min",
     };
+    let frequency = found.frequency().filter(|_| outcome == "found");
     Ok(json!({
         "outcome": outcome,
         "eta_in": eta,
         "amplitude": amplitude,
         "mean": 0.0,
-        "frequency": found.frequency(),
+        "frequency": frequency,
         "first_destabilising_event": found.first,
+        "neutral": neutral,
         "start_frequency": found.branch.as_ref().map(|b| b.start_frequency),
         "map": found.branch.as_ref().map(|b| b.map),
         "events": found.branch.as_ref().map(|b| &b.branch.events),
         "branch_end": found.branch.as_ref().map(|b| b.branch.end),
-        "convention": "outcome = found | no_second_cycle (none at f = 0.25..2) | no_event_down_to_f_min (no destabilising event down to f = 0.001); frequency = the first bifurcation in decreasing f at which the second cycle stops being stable, null unless found",
+        "convention": "outcome = found | no_second_cycle (none at f = 0.25..2) | no_event_down_to_f_min (no destabilising event down to f = 0.001) | neutral (before any destabilising event the cycle has a Floquet multiplier within 1e-6 of the unit circle, see `neutral`: its stability is within the map's error, as in the rigid limit, so no event can be trusted); frequency = the first bifurcation in decreasing f at which the second cycle stops being stable, null unless found",
         "integrator": integrator_doc(&method),
     }))
 }

@@ -84,7 +84,14 @@ pub fn rotation(
 /// `vesicle fold` ([`documents::fold`]).
 pub fn fold(eta: f64, amplitude: f64, precision: f64, limit: f64) -> Result<(), Failure> {
     let doc = documents::fold(eta, amplitude, precision, limit)?;
-    if doc["outcome"] != "found" {
+    if doc["outcome"] == "neutral" {
+        output::note(&format!(
+            "note: fold at eta = {}, amplitude = {}: the second cycle is neutral (a Floquet multiplier within 1e-6 of the unit circle from f = {}), so its stability is within the map's error and no bifurcation can be resolved; \"frequency\" is null",
+            vesicle_ks::error::short(eta),
+            vesicle_ks::error::short(amplitude),
+            doc["neutral"]["from"]
+        ));
+    } else if doc["outcome"] != "found" {
         output::note(&format!(
             "note: fold at eta = {}, amplitude = {}: nothing found ({}); \"frequency\" is null",
             vesicle_ks::error::short(eta),

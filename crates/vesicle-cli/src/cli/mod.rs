@@ -29,7 +29,7 @@ pub use vesicle_sweep::SCHEMA_VERSION;
 struct Cli {
     #[command(subcommand)]
     command: Command,
-    /// Largest estimated work accepted, in integrator steps (default 1e9, a few minutes):
+    /// Largest estimated work accepted, in integrator steps (default 1e8, a few minutes):
     /// every command estimates its work from its inputs and refuses more (exit 2).
     #[arg(long, global = true)]
     max_work: Option<f64>,
@@ -467,7 +467,11 @@ fn dispatch(command: Command, limit: f64) -> Result<(), Failure> {
             let scene = overrides.scene(&scene)?;
             // The run and its accuracy check (the same run at dt/2 or rtol/10).
             accuracy::check_work(&scene, limit, true)?;
-            let traj = scene.run().map_err(|e| {
+            let end = scene.times().last().copied().unwrap_or(0.0);
+            let traj = vesicle_harness::progress::clocked(end, "run", |clock| {
+                scene.run_clocked(scene.method(), clock)
+            })
+            .map_err(|e| {
                 let hint = accuracy::instability_hint(&scene, &e);
                 let mut f = Failure::from(e);
                 if let Some(h) = hint {
@@ -475,7 +479,9 @@ fn dispatch(command: Command, limit: f64) -> Result<(), Failure> {
                 }
                 f
             })?;
-            let acc = accuracy::estimate(&scene, &traj);
+            let acc = vesicle_harness::progress::clocked(end, "accuracy check", |clock| {
+                accuracy::estimate_with(&scene, &traj, |m| scene.run_clocked(m, clock))
+            });
             for w in &acc.warnings {
                 vesicle_harness::output::note(&format!("warning: {w}"));
             }

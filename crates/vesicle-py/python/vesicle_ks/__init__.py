@@ -25,7 +25,7 @@ objects, computed by the same Rust code, with the GIL released), and :func:`swee
 :class:`Trajectory` (both pickle). Errors: ``ValueError`` for invalid input (the CLI's
 messages), :class:`IntegrationError` (a ``RuntimeError`` with ``t`` and ``state``) for a
 numerical failure, :class:`WorkLimitError` (a ``ValueError``) when a call's estimated work
-exceeds its ``max_work`` bound (default 1e9 integrator steps, a few minutes). Every
+exceeds its ``max_work`` bound (default 1e8 integrator steps, a few minutes). Every
 trajectory carries the estimate of its global error (``Trajectory.accuracy``) and its
 ``warnings``; a warning is also issued as :class:`AccuracyWarning`.
 """
