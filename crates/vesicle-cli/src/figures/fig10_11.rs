@@ -66,6 +66,9 @@ pub(super) fn fig10(_tick: &(dyn Fn() + Sync)) -> FigureOutput {
         let m = model(8.0, 10.0, 5.0, f);
         let map = StroboscopicMap::new(&m, &method).expect("oscillatory shear");
         if let Ok(pts) = return_map(&map, [0.325, 0.0], 300, 400) {
+            if r == 0.15 {
+                claims.push(intermittency_claim(&pts, r, reading));
+            }
             // Reduce theta_n to [-1/2, 1/2) and shift theta_{n+1} by the same multiple of pi.
             let (x, y): (Vec<f64>, Vec<f64>) = pts
                 .iter()
@@ -105,6 +108,58 @@ pub(super) fn fig10(_tick: &(dyn Fn() + Sync)) -> FigureOutput {
             .with(pc)
             .with(pd),
         claims,
+    )
+}
+
+/// Sec. VI / Fig. 10d: at printed f/gamma_m = 0.15 the dynamics is intermittent: theta_{n+1}
+/// approaches theta_n - pi at theta_n ~ 0 without touching it, so the vesicle stays near
+/// theta = 0 at t = n/f for many periods (laminar phases, each step close to -pi) and escapes
+/// now and then. From the return map `pts` (theta_n/pi, theta_{n+1}/pi, unwrapped).
+fn intermittency_claim(pts: &[(f64, f64)], r: f64, reading: Reading) -> Claim {
+    // gap to the line theta_{n+1} = theta_n - pi, and theta_n reduced to [-1/2, 1/2)
+    let steps: Vec<(f64, f64)> = pts
+        .iter()
+        .map(|(a, b)| (b - a + 1.0, a - (a + 0.5).floor()))
+        .collect();
+    let (gap, at) = steps.iter().fold((f64::INFINITY, f64::NAN), |m, s| {
+        if s.0.abs() < m.0 {
+            (s.0.abs(), s.1)
+        } else {
+            m
+        }
+    });
+    // laminar: steps within 0.05 (theta/pi) of -pi (our threshold, the reading precision of
+    // the figure); phases of at least 5 consecutive such steps
+    let mut phases: Vec<(usize, f64)> = Vec::new();
+    let mut run: Vec<f64> = Vec::new();
+    for s in steps.iter().chain(std::iter::once(&(f64::INFINITY, 0.0))) {
+        if s.0.abs() < 0.05 {
+            run.push(s.1.abs());
+        } else {
+            if run.len() >= 5 {
+                phases.push((run.len(), run.iter().sum::<f64>() / run.len() as f64));
+            }
+            run.clear();
+        }
+    }
+    let near_zero = phases.iter().all(|p| p.1 < 0.1);
+    let longest = phases.iter().map(|p| p.0).max().unwrap_or(0);
+    Claim::new(
+        "Sec. VI / Fig. 10d: at f/gamma_m = 0.15 the dynamics is intermittent: theta_{n+1} approaches theta_n - pi at theta_n = 0 without contact, the vesicle is trapped near theta = 0 at t = n/f and escapes intermittently",
+        "approach without contact; trapped at theta = 0, escapes",
+        format!(
+            "closest approach to theta_n+1 = theta_n - pi: {gap:.2e} pi at theta_n = {} pi; {} laminar phases (longest {longest} periods) of {} return-map points",
+            fx(at, 3),
+            phases.len(),
+            pts.len()
+        ),
+        &format!(
+            "eta = 8, gamma_m = 10, gamma_0 = 5, printed f/gamma_m = {r} (reading {}: model {})",
+            reading.name,
+            r / reading.divisor
+        ),
+        gap > 1e-6 && phases.len() >= 2 && near_zero && at.abs() < 0.1,
+        "the return map of panel (d) after 300 periods; laminar phase = at least 5 consecutive periods with theta_{n+1} - theta_n within 0.05 pi of -pi; agree = never on the line (gap > 1e-6, above the map's integration error), at least two laminar phases (trapped, then escaping, then trapped again), all with mean |theta_n| < 0.1 pi, and the closest approach at |theta_n| < 0.1 pi",
     )
 }
 
@@ -292,7 +347,99 @@ fn locking_claims() -> (Vec<Claim>, Reading) {
         fits.len() == 1,
         format!("{summary} (paper window f_TB = f, then f_TB = 2 f). agree = exactly one reading puts both edges of both printed windows within 2e-4; Fig. 10d is drawn at the decided reading's model frequency"),
     ));
+    claims.push(other_windows_claim(&decided, &windows, bounds));
     (claims, decided)
+}
+
+/// Sec. VI: "other synchronizations have much narrower regions". Under the decided reading,
+/// the windows `f_TB = k f` for `k = 1/2, 3/2, 3` (printed centre `0.1532 / k`, where the
+/// printed windows put `k = 1, 2`; `rho ~ 1/f`), located like the paper's two, their printed
+/// widths against the narrower of those two. `computed` holds the windows already located
+/// (model centre, rotation, edges in model f/gamma_m).
+fn other_windows_claim(
+    r: &Reading,
+    computed: &[((f64, (i64, usize)), Option<(f64, f64)>, String)],
+    bounds: (f64, f64),
+) -> Claim {
+    let fam = |f: f64| model(8.0, 10.0, 5.0, f);
+    let method = default_method();
+    // rho = -k d / 2 for k = p/q: theta turns by -p d pi every 2 q periods (lowest terms)
+    let rho = |p: i64, q: i64| {
+        let (n, m) = (-p * r.divisor.round() as i64, 2 * q);
+        let g = gcd(n.abs(), m);
+        (n / g, (m / g) as usize)
+    };
+    let width_of = |c: f64, rot: (i64, usize)| -> Result<f64, String> {
+        if let Some((_, e, note)) = computed
+            .iter()
+            .find(|w| w.0 .1 == rot && (w.0 .0 - c).abs() < 1e-9)
+        {
+            return e.map(|(a, b)| (b - a) * r.divisor).ok_or(note.clone());
+        }
+        let w = locking_window(&fam, &method, 10.0 * c, [0.3, 0.0], rot, 600, bounds, 1e-7)
+            .map_err(|e| e.to_string())?;
+        match (w.low.frequency, w.high.frequency) {
+            (Some(a), Some(b)) => Ok((b - a) / 10.0 * r.divisor),
+            _ => Err(format!(
+                "edges not found ({}; {})",
+                w.low.status, w.high.status
+            )),
+        }
+    };
+    let paper: Vec<Result<f64, String>> = PAPER_WINDOWS
+        .iter()
+        .map(|&(k, lo, hi)| width_of(0.5 * (lo + hi) / r.divisor, rho(k, 1)))
+        .collect();
+    let others: Vec<((i64, i64), Result<f64, String>)> = [(1i64, 2i64), (3, 2), (3, 1)][..]
+        .par_iter()
+        .map(|&(p, q)| {
+            let printed_centre = 0.1532 * q as f64 / p as f64;
+            ((p, q), width_of(printed_centre / r.divisor, rho(p, q)))
+        })
+        .collect();
+    let narrowest_paper = paper
+        .iter()
+        .filter_map(|w| w.as_ref().ok())
+        .fold(f64::INFINITY, |m, w| m.min(*w));
+    let show = |w: &Result<f64, String>| match w {
+        Ok(w) => format!("{w:.1e}"),
+        Err(e) => format!("not located: {e}"),
+    };
+    let agree = paper.iter().all(Result::is_ok)
+        && others
+            .iter()
+            .all(|(_, w)| w.as_ref().is_ok_and(|w| *w < narrowest_paper));
+    Claim::new(
+        "Sec. VI: other synchronizations have much narrower regions",
+        "much narrower than the two windows",
+        format!(
+            "printed widths (reading {}): f_TB = f {}, f_TB = 2 f {}; others: {}",
+            r.name,
+            show(&paper[0]),
+            show(&paper[1]),
+            others
+                .iter()
+                .map(|((p, q), w)| {
+                    let k = if *q == 1 { format!("{p}") } else { format!("{p}/{q}") };
+                    let (n, m) = rho(*p, *q);
+                    format!("f_TB = {k} f (rho = {n}/{m}) {}", show(w))
+                })
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        "eta = 8, gamma_m = 10, gamma_0 = 5",
+        agree,
+        "each window located like the paper's two (locked cycle by Newton on P^m at the centre guessed from rho ~ 1/f, edges as its folds, bracket 1e-8 in f/gamma_m), widths in printed units; agree = every other window located and narrower than the narrower of the paper's two (a window not located at the centre rho ~ 1/f predicts is either absent or narrower than that guess's error; it gives no width, and the row then reads no)",
+    )
+}
+
+/// Greatest common divisor (`gcd(0, m) = m`).
+fn gcd(a: i64, b: i64) -> i64 {
+    if b == 0 {
+        a.max(1)
+    } else {
+        gcd(b, a % b)
+    }
 }
 
 pub(super) fn fig11(tick: &(dyn Fn() + Sync)) -> FigureOutput {

@@ -242,6 +242,102 @@ fn decreasing(x: &[f64]) -> bool {
     x.windows(2).all(|w| w[1] < w[0])
 }
 
+/// The peaks of a density on the periodic grid of `theta/pi` in `[-1/2, 1/2)`: the local
+/// maxima (cyclic neighbours) above a tenth of the largest value, as `theta/pi`. A tenth
+/// leaves out the ripples of the tail, keeps every peak a reader sees in Fig. 12b.
+fn peaks(d: &Distribution) -> Vec<f64> {
+    let (x, y) = (&d.histogram.theta_over_pi, &d.histogram.density);
+    let n = y.len();
+    let top = y.iter().cloned().fold(0.0f64, f64::max);
+    (0..n)
+        .filter(|&i| {
+            let (a, b) = (y[(i + n - 1) % n], y[(i + 1) % n]);
+            y[i] > a && y[i] >= b && y[i] > 0.1 * top
+        })
+        .map(|i| x[i])
+        .collect()
+}
+
+/// Sec. VII: between t = n/f and (n + 1/2)/f the peak at -theta_0 splits in two (half the
+/// vesicles turn to theta_0, half to theta_0 - pi) and they merge into a new peak at theta_0.
+fn splitting_claim(evo: &[Distribution], theta0: f64) -> Claim {
+    let p: Vec<Vec<f64>> = evo.iter().map(peaks).collect();
+    let counts: Vec<usize> = p.iter().map(Vec::len).collect();
+    let last = p.len().saturating_sub(1);
+    let near = |v: &[f64], x: f64| v.len() == 1 && (v[0] - x).abs() < 0.05;
+    let agree = p.len() == 5
+        && near(p[0].as_slice(), -theta0)
+        && near(p[last].as_slice(), theta0)
+        && counts[1..last].iter().any(|&c| c == 2);
+    Claim::new(
+        "Sec. VII: between t = n/f and (n+1/2)/f the peak at -theta_0 splits in two, which merge into a new peak at +theta_0",
+        "1 peak (-theta_0) -> 2 -> 1 peak (+theta_0)",
+        p.iter()
+            .enumerate()
+            .map(|(j, v)| {
+                format!(
+                    "t f = n + {j}/8: {} peak(s) at theta/pi {}",
+                    v.len(),
+                    v.iter().map(|x| fx(*x, 3)).collect::<Vec<_>>().join(", ")
+                )
+            })
+            .collect::<Vec<_>>()
+            .join("; "),
+        "rigid KS, chi = 100, f = 0.1 (the distributions of Fig. 12b)",
+        agree,
+        "local maxima of the Fokker-Planck density (200 points, cyclic in theta) above a tenth of its largest value; agree = a single peak within 0.05 of -theta_0 at n/f and of +theta_0 at (n+1/2)/f, and two peaks at one of the intermediate times",
+    )
+}
+
+/// Sec. VII: over the first half period most solid ellipsoids rotate clockwise from about
+/// -pi/4 to -3pi/4 while the peak of the distribution moves from -pi/4 to +pi/4 (the same
+/// orientation mod pi as -3pi/4). `d` holds the periodic distributions at t = n/f and
+/// (n + 1/2)/f; the rotation is the deterministic one (the noise at chi = 1000 moves an angle
+/// by about sqrt(2 D t) = 0.1 rad over the half period, 0.03 pi).
+fn jeffery_rotation_claim(d: &[Distribution; 2], f: f64) -> Fallible<Claim> {
+    let m = model(Kind::Jeffery, ShearProtocol::oscillatory(1.0, f));
+    let turn = |theta_over_pi: f64| -> Fallible<f64> {
+        let sol = Rk4::new(1e-3)
+            .integrate(&m, 0.0, [theta_over_pi * PI], &[0.5 / f])
+            .map_err(|e| e.to_string())?;
+        Ok(sol.y[0][0] / PI - theta_over_pi)
+    };
+    let (p0, p1) = (d[0].theta_max_over_pi, d[1].theta_max_over_pi);
+    let peak_turn = turn(p0)?;
+    // the density-weighted share of the angles at t = n/f that turn clockwise, and their mean
+    // turn (the density on a uniform grid: weights proportional to it)
+    let h = &d[0].histogram;
+    let (mut cw, mut total, mut mean) = (0.0, 0.0, 0.0);
+    for (x, w) in h.theta_over_pi.iter().zip(&h.density) {
+        let dt = turn(*x)?;
+        total += w;
+        mean += w * dt;
+        if dt < 0.0 {
+            cw += w;
+        }
+    }
+    let (cw, mean) = (cw / total, mean / total);
+    Ok(Claim::new(
+        "Sec. VII: for n/f < t < (n+1/2)/f most solid ellipsoids rotate clockwise from ~ -pi/4 to -3pi/4 while the peak moves from -pi/4 to pi/4",
+        "rotation -0.25 -> -0.75; peak -0.25 -> +0.25 (theta/pi)",
+        format!(
+            "peak {} -> {}; the peak's angle turns by {} to {}; {:.0}% of the density turns clockwise (mean turn {})",
+            fx(p0, 3),
+            fx(p1, 3),
+            fx(peak_turn, 3),
+            fx(p0 + peak_turn, 3),
+            100.0 * cw,
+            fx(mean, 3)
+        ),
+        &format!("Jeffery (B = 0.588), chi = 1000, f = {f}"),
+        (p0 + 0.25).abs() < 0.05
+            && (p1 - 0.25).abs() < 0.05
+            && (p0 + peak_turn + 0.75).abs() < 0.05
+            && cw > 0.5,
+        "peaks of the Fokker-Planck periodic densities at n/f and (n+1/2)/f; the deterministic half-period turn of each grid angle of the n/f density (RK4, dt = 1e-3), weighted by the density; agree = both peaks and the peak angle's image within 0.05 (the paper's reading precision) of -0.25, +0.25 and -0.75, and more than half of the density turning clockwise",
+    ))
+}
+
 /// Fig. 12: the rigid KS vesicle.
 pub(super) fn fig12(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOutput> {
     let n_ens = if quick { 4000 } else { 20000 };
@@ -282,6 +378,7 @@ pub(super) fn fig12(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOut
         (p0 + theta0).abs() < 0.05 && (p1 - theta0).abs() < 0.05,
         "position of the maximum of the Fokker-Planck density (theta/pi); agree = within 0.05 (a third of theta_0) of -+theta_0",
     ));
+    claims.push(splitting_claim(&evo, theta0));
     let (lo, hi) = half_period_image(0.1, -0.8, 0.15)?;
     claims.push(Claim::new(
         "Sec. VII: without noise the angles -0.8 < theta/pi < 0.15 at t = (n+1/2)/f accumulate in -0.2 < theta/pi < 0.1 at t = (n+1)/f",
@@ -403,6 +500,8 @@ pub(super) fn fig13(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOut
             && decreasing(&at_n),
         "maxima of the Fokker-Planck densities; agree = moving monotonically with f, to the stated side for f >= 0.1 (at f = 0.05 the peak is still at ~0)",
     ));
+
+    claims.push(jeffery_rotation_claim(&dists[1], 0.1)?);
 
     // the sharpest peak over f at large chi, and the approach to uniform at small f
     let freqs_scan = [
@@ -661,4 +760,45 @@ fn reversibility_claims() -> Fallible<Vec<Claim>> {
         "leading Floquet multiplier of the stable period-1 cycle by Newton from the rest shape at theta = 0 (variational Jacobian); the distance to the cycle shrinks by |lambda| per period, so |lambda| closer to 1 is a slower approach; agree = stable at every gamma_0 and |lambda| increasing as gamma_0 decreases",
     ));
     Ok(claims)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use vesicle_ks::analysis::distribution::Histogram;
+
+    /// A density on the 200-point grid of theta/pi in [-1/2, 1/2) from `g`.
+    fn density(g: impl Fn(f64) -> f64) -> Distribution {
+        let x: Vec<f64> = (0..200).map(|i| -0.5 + i as f64 / 200.0).collect();
+        let y = x.iter().map(|&t| g(t)).collect();
+        Distribution {
+            theta_max_over_pi: 0.0,
+            width: 0.0,
+            width_error: 0.0,
+            histogram: Histogram {
+                theta_over_pi: x,
+                density: y,
+                error: Vec::new(),
+            },
+        }
+    }
+
+    /// Periodic bump of width 0.03 at `c` (distance mod 1).
+    fn bump(t: f64, c: f64) -> f64 {
+        let d = t - c - (t - c).round();
+        (-(d / 0.03).powi(2)).exp()
+    }
+
+    /// Two separated bumps are two peaks at their centres (to the grid step 0.005); a bump
+    /// across the wrap at +-1/2 is one peak; a bump below a tenth of the largest is left out.
+    #[test]
+    fn peaks_counts_separated_maxima_cyclically() {
+        let two = peaks(&density(|t| bump(t, -0.15) + 0.8 * bump(t, 0.2)));
+        assert_eq!(two.len(), 2, "{two:?}");
+        assert!((two[0] + 0.15).abs() <= 0.005 && (two[1] - 0.2).abs() <= 0.005);
+        let wrapped = peaks(&density(|t| bump(t, 0.4975)));
+        assert_eq!(wrapped.len(), 1, "{wrapped:?}");
+        let small = peaks(&density(|t| bump(t, 0.0) + 0.05 * bump(t, 0.3)));
+        assert_eq!(small, vec![0.0]);
+    }
 }

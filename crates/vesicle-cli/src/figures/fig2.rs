@@ -139,6 +139,48 @@ fn shear_of_s(s: f64, v_star: f64) -> f64 {
     LebedevParameters::shear_rate_of(s, v_star)
 }
 
+/// Fig. 2a: the two lines (TT end, TB start) with eta_mb varied at eta_in = 1 are the bottom
+/// ones: below the lines with eta_in varied at eta_mb = 0, at every V* and S. `lines` holds per
+/// V* the eta_in pair, then the eta_mb pair, over [`S_GRID`].
+fn membrane_lines_claim(lines: &[(f64, Vec<[Vec<f64>; 2]>)]) -> Claim {
+    // the largest Lambda_mb - Lambda_in over the S where both are found, per line
+    let gap = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .map(|(x, y)| y - x)
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let mut all_below = !lines.is_empty();
+    let text = lines
+        .iter()
+        .map(|(v, l)| {
+            if l.len() < 2 {
+                all_below = false;
+                return format!("V* = {v}: a family missing");
+            }
+            let (tt, tb) = (gap(&l[0][0], &l[1][0]), gap(&l[0][1], &l[1][1]));
+            all_below &= tt < 0.0 && tb < 0.0;
+            format!(
+                "V* = {v}: max over S of Lambda_mb - Lambda_in: TT end {tt:+.3}, TB start {tb:+.3}; at S = 10: eta_mb lines {}..{}, eta_in lines {}..{}",
+                fx(l[1][0][9], 2),
+                fx(l[1][1][9], 2),
+                fx(l[0][0][9], 2),
+                fx(l[0][1][9], 2)
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("; ");
+    Claim::new(
+        "Fig. 2a: the lines with eta_mb varied at eta_in = 1 are the bottom three (below those with eta_in varied at eta_mb = 0)",
+        "eta_mb lines below the eta_in lines",
+        text,
+        "V* = 0.85, 0.9, 0.95, S = 0.1..20",
+        all_below,
+        "the steady boundaries of the figure (bisection in the varied viscosity, bracket 0.01, i.e. < 0.005 in Lambda); agree = at every V* both eta_mb lines below the eta_in lines of the same kind at every S where both are found",
+    )
+}
+
 /// Lebedev's `Lambda` at `V*` ([`LebedevParameters::lambda`]).
 fn lambda(v_star: f64, v: Viscosities) -> f64 {
     LebedevParameters::lambda(excess_area(v_star), v)
@@ -167,6 +209,8 @@ pub(super) fn fig2a(tick: &(dyn Fn() + Sync)) -> FigureOutput {
     // classifier's unresolved band in Lambda there)
     let mut low_s: Vec<(f64, f64, f64, f64, f64)> = Vec::new();
     let mut onset: Vec<(f64, Option<(f64, f64)>)> = Vec::new();
+    // per V*: the (TT end, TB start) lines in Lambda over S_GRID, eta_in varied then eta_mb
+    let mut lines: Vec<(f64, Vec<[Vec<f64>; 2]>)> = Vec::new();
     for (k, &v) in vstars.iter().enumerate() {
         let shape = match EllipsoidFamily::cached(v) {
             Ok(s) => s,
@@ -210,6 +254,12 @@ pub(super) fn fig2a(tick: &(dyn Fn() + Sync)) -> FigureOutput {
                 .collect();
             let tt: Vec<f64> = rows.iter().map(|r| r.map_or(f64::NAN, |r| r.0)).collect();
             let tb: Vec<f64> = rows.iter().map(|r| r.map_or(f64::NAN, |r| r.1)).collect();
+            if lines.last().map(|l| l.0) != Some(v) {
+                lines.push((v, Vec::new()));
+            }
+            if let Some(l) = lines.last_mut() {
+                l.1.push([tt.clone(), tb.clone()]);
+            }
             if family == "η_in" {
                 at_s10.push((v, [tt[9], tb[9]]));
                 // the S -> 0 limit: B(alpha_0; eta_c) = 1
@@ -276,6 +326,7 @@ pub(super) fn fig2a(tick: &(dyn Fn() + Sync)) -> FigureOutput {
             .collect::<Vec<_>>()
             .join("; ")
     };
+    claims.push(membrane_lines_claim(&lines));
     let mids: Vec<f64> = at_s10.iter().map(|(_, w)| 0.5 * (w[0] + w[1])).collect();
     claims.push(Claim::new(
         "Sec. III: in the generalized KS theory the SW phase shifts upwards (in Lambda) with decreasing V*",
@@ -624,6 +675,7 @@ pub(super) fn fits() -> FigureOutput {
             df_max < 0.01,
             "Carlson R_D along the computed family; agree = within 1%",
         ),
+        fit_boundaries_claim(&ours),
     ];
     (
         Figure::new(
@@ -635,6 +687,61 @@ pub(super) fn fits() -> FigureOutput {
         .with(pb)
         .with(pc),
         claims,
+    )
+}
+
+/// Sec. II: the steady phase boundaries in eta_in from the fit functions and from the
+/// computed geometry (the analogue of the paper's interpolation) differ by less than 0.04.
+fn fit_boundaries_claim<S: vesicle_ks::model::ShapeFunctions + Clone + Sync>(ours: &S) -> Claim {
+    use rayon::prelude::*;
+    use vesicle_ks::analysis::steady::bifurcation_boundaries;
+    const GAMMAS: [f64; 4] = [0.1, 1.0, 3.0, 10.0];
+    const PRECISION: f64 = 1e-3;
+    let range_end = 40.0;
+    let rows: Vec<(f64, [f64; 4])> = GAMMAS
+        .par_iter()
+        .map(|&g| {
+            let (a, b) = rayon::join(
+                || bifurcation_boundaries(&PaperFitV09, g, PRECISION),
+                || bifurcation_boundaries(ours, g, PRECISION),
+            );
+            (
+                g,
+                [
+                    a.eta_tt_end(range_end),
+                    b.eta_tt_end(range_end),
+                    a.eta_tb_start(range_end),
+                    b.eta_tb_start(range_end),
+                ],
+            )
+        })
+        .collect();
+    let worst = rows
+        .iter()
+        .flat_map(|(_, r)| [(r[0] - r[1]).abs(), (r[2] - r[3]).abs()])
+        .fold(
+            0.0f64,
+            |m, d| if d.is_nan() { f64::INFINITY } else { m.max(d) },
+        );
+    Claim::new(
+        "Sec. II: the phase boundaries from the fit functions and from the interpolated (here: computed) geometry differ by delta-eta_in < 0.04",
+        "delta-eta_in < 0.04",
+        format!("max |delta eta_in| = {worst:.4}"),
+        "V* = 0.9, eta_mb = 0, steady flow at gamma* = 0.1, 1, 3, 10",
+        worst < 0.04,
+        format!(
+            "steady bifurcations along eta_in (TT end: Hopf or saddle-node of the TT point; TB start: homoclinic or SNIC; precision {PRECISION}) with the paper's fits and with the computed ellipsoid family: {}; agree = every difference below 0.04",
+            rows.iter()
+                .map(|(g, r)| format!(
+                    "gamma* = {g}: TT end {} (fit) / {} (computed), TB start {} / {}",
+                    fx(r[0], 3),
+                    fx(r[1], 3),
+                    fx(r[2], 3),
+                    fx(r[3], 3)
+                ))
+                .collect::<Vec<_>>()
+                .join("; ")
+        ),
     )
 }
 

@@ -228,7 +228,60 @@ pub(super) fn fig3a(tick: &(dyn Fn() + Sync)) -> FigureOutput {
         "boundaries from the bifurcations; agree = a window exists and the transient classification agrees with the bifurcation phase 0.05 inside each phase",
     ));
     claims.push(gap_claim);
+    claims.push(lower_eta_claim(&grid, &classes, range_end));
     (fig, claims)
+}
+
+/// Sec. IV: SW and TB occur at lower eta_in in the oscillatory flow than in the steady flow
+/// (transient motions of the steady flow stabilised): the grid points whose attractor is SW-
+/// or TB-based while the steady flow at gamma* = gamma_0* is still TT there.
+fn lower_eta_claim(
+    grid: &[(f64, f64)],
+    classes: &[Result<CycleClass, String>],
+    range_end: f64,
+) -> Claim {
+    let mut g0s: Vec<f64> = grid.iter().map(|p| p.0).collect();
+    g0s.dedup();
+    let steady_at: Vec<(f64, f64)> = g0s
+        .par_iter()
+        .map(|&g| {
+            let b = steady::bifurcation_boundaries(&PaperFitV09, g, 0.01);
+            (g, b.eta_tt_end(range_end))
+        })
+        .collect();
+    let tt_end = |g: f64| {
+        steady_at
+            .iter()
+            .find(|s| s.0 == g)
+            .map_or(f64::NAN, |s| s.1)
+    };
+    let below: Vec<String> = grid
+        .iter()
+        .zip(classes)
+        .filter(|((g, eta), c)| {
+            matches!(c, Ok(CycleClass::SwBased | CycleClass::TbBased)) && *eta < tt_end(*g)
+        })
+        .map(|((g, eta), c)| format!("({g}, {eta}) {:?}", c.as_ref().ok()))
+        .collect();
+    Claim::new(
+        "Sec. IV: SW and TB occur at lower eta_in in the oscillatory flow than in the steady flow",
+        "SW / TB below the steady TT end",
+        if below.is_empty() {
+            "none".to_string()
+        } else {
+            format!("{} grid points: {}", below.len(), below.join(", "))
+        },
+        "f = 0.02, from (0.325, 0), the grid of the figure",
+        !below.is_empty(),
+        format!(
+            "the class of each grid point's attractor (the figure's points) against the steady TT end at gamma* = gamma_0* (bifurcations, precision 0.01): {}; agree = at least one SW- or TB-based point at eta_in below it",
+            steady_at
+                .iter()
+                .map(|(g, e)| format!("gamma_0 = {g}: eta_TT-end {}", fx(*e, 3)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    )
 }
 
 /// The type label of the first destabilising event of a second cycle.

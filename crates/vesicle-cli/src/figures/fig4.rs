@@ -46,7 +46,10 @@ pub(super) fn fig4(name: &str, sets: &[(f64, f64)], tick: &(dyn Fn() + Sync)) ->
     );
     let mut claims = Vec::new();
     let mut notes: Vec<String> = Vec::new();
+    // per set: (gamma_0, eta, [(f, attractors, unconverged)])
+    let mut counts: Vec<(f64, f64, Vec<(f64, usize, usize)>)> = Vec::new();
     for &(g0, eta) in sets {
+        let mut row_counts = Vec::new();
         // slots: the first attractor of each class, unconverged/failed, then a second (or
         // later) attractor of each class in the same row, so coexisting cycles of one class
         // show as separate domains
@@ -60,6 +63,7 @@ pub(super) fn fig4(name: &str, sets: &[(f64, f64)], tick: &(dyn Fn() + Sync)) ->
             opts.convergence.max_periods = MAX_PERIODS;
             let t = find_attractors(&map, &m.shear, &init, &opts, tick);
             second_at.push((f, t.attractors.len() >= 2));
+            row_counts.push((f, t.attractors.len(), t.unconverged));
             let classes: Vec<CycleClass> = t.attractors.iter().map(label_class).collect();
             if t.unconverged > 0 {
                 notes.push(unconverged_note(g0, eta, f, t.unconverged, &map));
@@ -109,6 +113,7 @@ pub(super) fn fig4(name: &str, sets: &[(f64, f64)], tick: &(dyn Fn() + Sync)) ->
             );
         }
         fig = fig.with(panel);
+        counts.push((g0, eta, row_counts));
         if (g0, eta) == (1.0, 1.0) {
             let lowest_two = second_at.iter().find(|s| s.1).map(|s| s.0);
             let highest_one = second_at
@@ -129,10 +134,66 @@ pub(super) fn fig4(name: &str, sets: &[(f64, f64)], tick: &(dyn Fn() + Sync)) ->
             ));
         }
     }
+    if let Some(c) = coexistence_claim(&counts) {
+        claims.push(c);
+    }
     for n in notes {
         fig = fig.note(n);
     }
     (fig, claims)
+}
+
+/// Sec. IV: at middle f three or more limit cycles can coexist at high eta_in (SW, TB): the
+/// attractor counts per row of the sets with eta_in >= 6 (TB or SW in steady flow at their
+/// gamma_0, Fig. 3a), with the low-eta (1, 1) for contrast where the figure has it.
+fn coexistence_claim(counts: &[(f64, f64, Vec<(f64, usize, usize)>)]) -> Option<Claim> {
+    let high: Vec<_> = counts.iter().filter(|c| c.1 >= 6.0).collect();
+    if high.is_empty() {
+        return None;
+    }
+    let describe = |(g0, eta, rows): &(f64, f64, Vec<(f64, usize, usize)>)| {
+        let max = rows.iter().map(|r| r.1).max().unwrap_or(0);
+        let at = |k: usize| {
+            rows.iter()
+                .filter(|r| r.1 >= k)
+                .map(|r| fx(r.0, 3))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let unconv: usize = rows.iter().map(|r| r.2).sum();
+        format!(
+            "({g0}, {eta}): at most {max} attractors per row; >= 2 at f = {}; >= 3 at f = {}; {unconv} unconverged starts over the rows",
+            at(2),
+            at(3)
+        )
+    };
+    let three = high.iter().any(|c| c.2.iter().any(|r| r.1 >= 3));
+    let contrast = counts
+        .iter()
+        .filter(|c| c.1 < 6.0)
+        .map(|c| describe(c))
+        .collect::<Vec<_>>();
+    Some(Claim::new(
+        "Sec. IV: at middle f three or more limit cycles can coexist at high eta_in (SW, TB); at low eta_in two cycles only at high f",
+        ">= 3 at middle f for high eta_in",
+        high.iter().map(|c| describe(*c)).collect::<Vec<_>>().join("; "),
+        &format!(
+            "{}; 32 initial angles at alpha = 0.325, 15 log-spaced f in 0.01..0.5",
+            high.iter()
+                .map(|c| format!("(gamma_0, eta) = ({}, {})", c.0, c.1))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        three,
+        format!(
+            "the attractor tables of this figure's rows (cap {MAX_PERIODS} periods; an unconverged start may hide a further attractor, so the counts are lower bounds); agree = a row with at least 3 attractors for one of the sets. {}",
+            if contrast.is_empty() {
+                String::new()
+            } else {
+                format!("Low eta_in for contrast: {}", contrast.join("; "))
+            }
+        ),
+    ))
 }
 
 /// Cap on the shear periods per initial condition.

@@ -14,8 +14,12 @@ use vesicle_plot::{Figure, Panel, Series};
 pub(super) fn fig7() -> FigureOutput {
     let mut pa = Panel::new("(a) α_D, TB phase (γ̇_0*, η_in*) = (10, 8)", "t f_γ", "α_D");
     let mut pt = Panel::new("(b) θ", "t f_γ", "θ/π");
+    // per f: (period, max |alpha(t + T/2) - alpha(t)|, distance of the mirror image's
+    // stroboscopic point from the cycle's)
+    let mut sym: Vec<(f64, (usize, f64, f64))> = Vec::new();
     for (k, &f) in [0.01, 0.021].iter().enumerate() {
         if let Some(c) = trace(&model(8.0, 0.0, 10.0, f), [0.325, 0.0], 1, 1000) {
+            sym.push((f, half_period_asymmetry(&c, 1000)));
             let l = format!("f_γ* = {f}");
             let (a, t) = if k == 0 {
                 (
@@ -40,7 +44,94 @@ pub(super) fn fig7() -> FigureOutput {
         )
         .with(pa)
         .with(pt),
-        Vec::new(),
+        vec![asymmetry_claim(&sym, &search_asymmetric(0.021))],
+    )
+}
+
+/// The attractors at (10, 8) and `f` from 16 initial angles (alpha 0.325), each with its
+/// [`half_period_asymmetry`] (period-1, winding-0 cycles; others are left out).
+fn search_asymmetric(f: f64) -> Vec<(usize, f64, f64)> {
+    let m = model(8.0, 0.0, 10.0, f);
+    let method = default_method();
+    let map = StroboscopicMap::new(&m, &method).expect("oscillatory shear");
+    let init: Vec<(f64, [f64; 2])> = initial_angles(16)
+        .into_iter()
+        .map(|x| (x, [0.325, x * PI]))
+        .collect();
+    let mut opts = AttractorOptions::default();
+    opts.convergence.max_periods = 3000;
+    let t = find_attractors(&map, &m.shear, &init, &opts, &|| {});
+    t.attractors
+        .iter()
+        .filter_map(|a| {
+            let d = map
+                .dense([a.alpha, a.theta_over_pi * PI], a.period.max(1), 1000)
+                .ok()?;
+            let c = super::CycleTrace {
+                tf: d.t().iter().map(|x| x * f).collect(),
+                alpha: d.alpha().to_vec(),
+                theta: d.theta().iter().map(|th| th / PI).collect(),
+            };
+            Some(half_period_asymmetry(&c, 1000))
+        })
+        .collect()
+}
+
+/// The half-period symmetry of a traced cycle (`spp` samples per period, its first sample a
+/// stroboscopic point): `(period, max |alpha(t + T/2) - alpha(t)|, d)`, with `d` the
+/// distance (max norm, theta/pi mod 1) from the mirror image's stroboscopic point
+/// `(alpha(T/2), -theta(T/2))` to the nearest stroboscopic point of the cycle. The mirror
+/// `(alpha, theta, t) -> (alpha, -theta, t + T/2)` maps solutions onto solutions at zero mean
+/// shear, so an asymmetric attracting cycle has a distinct attracting partner: `d > 0` means
+/// two coexisting cycles.
+fn half_period_asymmetry(c: &super::CycleTrace, spp: usize) -> (usize, f64, f64) {
+    let h = spp / 2;
+    let n = c.alpha.len().saturating_sub(h);
+    let da = (0..n)
+        .map(|i| (c.alpha[i + h] - c.alpha[i]).abs())
+        .fold(0.0f64, f64::max);
+    let period = (c.alpha.len().saturating_sub(1) / spp).max(1);
+    let mirror = (c.alpha[h], -c.theta[h]);
+    let d = (0..period)
+        .map(|k| {
+            let i = k * spp;
+            let dt = mirror.1 - c.theta[i];
+            (mirror.0 - c.alpha[i]).abs().max((dt - dt.round()).abs())
+        })
+        .fold(f64::INFINITY, f64::min);
+    (period, da, d)
+}
+
+/// Sec. IV: TB-based cycles are typically symmetric, but asymmetric ones (the dashed lines of
+/// Fig. 7) and two coexisting cycles occur even at low f.
+fn asymmetry_claim(sym: &[(f64, (usize, f64, f64))], search: &[(usize, f64, f64)]) -> Claim {
+    let asymmetric = search.iter().filter(|a| a.1 > 1e-3).count();
+    let text = sym
+        .iter()
+        .map(|(f, (p, da, d))| {
+            format!("f = {f}: period {p}, max |alpha(t + T/2) - alpha(t)| {da:.1e}, mirror cycle {d:.1e} away")
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+        + &format!(
+            ". Attractor search at f = 0.021 (16 angles): {} attractors, {asymmetric} asymmetric ({})",
+            search.len(),
+            search
+                .iter()
+                .map(|(p, da, d)| format!("period {p}: {da:.1e}, mirror {d:.1e} away"))
+                .collect::<Vec<_>>()
+                .join("; ")
+        );
+    // 1e-6: the symmetric cycle's start is converged to 1e-7 (plus the integrator's 1e-10),
+    // as in the Fig. 5b-c symmetry row; 1e-3: far above that, a visible asymmetry
+    let agree = sym.len() == 2 && sym[0].1 .1 < 1e-6 && (sym[1].1 .1 > 1e-3 || asymmetric > 0);
+    Claim::new(
+        "Sec. IV / Fig. 7: TB-based cycles are typically symmetric, but asymmetric cycles (dashed, f = 0.021) and two coexisting cycles occur even at low f",
+        "f = 0.01 symmetric; f = 0.021 asymmetric; two cycles",
+        text,
+        "gamma_0 = 10, eta = 8, cycles from (0.325, 0)",
+        agree,
+        "the cycles of Fig. 7 sampled at 1000 points per period; the mirror (alpha, theta, t) -> (alpha, -theta, t + T/2) maps solutions onto solutions at gamma_m = 0, so an asymmetric attracting cycle has a distinct attracting mirror partner (two coexisting cycles); agree = the f = 0.01 cycle symmetric to 1e-6 (the start's convergence 1e-7 plus the integrator's error) and an asymmetric cycle (max |d alpha| > 1e-3) at f = 0.021, from (0.325, 0) or among the attractors of the search",
     )
 }
 
@@ -150,9 +241,7 @@ pub(super) fn fig8(tick: &(dyn Fn() + Sync)) -> FigureOutput {
     let differ = sw_up
         .iter()
         .zip(&sw_down)
-        .filter(|(a, b)| {
-            (a.theta_ptp - b.theta_ptp).abs() > 0.05 || (a.alpha_max - b.alpha_max).abs() > 0.005
-        })
+        .filter(|(a, b)| sweeps_differ(a, b))
         .count();
     let tb_steps = tb_up
         .windows(2)
@@ -162,7 +251,7 @@ pub(super) fn fig8(tick: &(dyn Fn() + Sync)) -> FigureOutput {
                 && w[1].theta_ptp < w[0].theta_ptp - 0.5
         })
         .count();
-    let claims = vec![
+    let mut claims = vec![
         Claim::new(
             "Sec. V / Fig. 8a-b: SW at (10,6): increasing and decreasing f trap different cycles (hysteresis)",
             "different branches",
@@ -180,6 +269,9 @@ pub(super) fn fig8(tick: &(dyn Fn() + Sync)) -> FigureOutput {
             "increasing-f sweep",
         ),
     ];
+    claims.push(sw_peaks_claim(&freqs, &sw_up, &sw_down));
+    claims.push(sw_bifurcations_claim(&freqs, &sw_up, &sw_down, &method));
+    claims.push(tb_regions_claim(&freqs, &tb_up, &tb_down));
     (Figure::new("fig8", "Fig. 8: frequency response of SW (10, 6) and TB (10, 8) cycles. (a), (b): increasing f (solid, red) and decreasing f (dashed, blue) sweeps; (c): max (red) and min (blue) of alpha_D on the increasing sweep; (c, inset): peak-to-peak theta, increasing f (red line) and decreasing f (blue points), log scale. Gaps: frequencies where a sweep's cycle did not converge or its trajectory failed", 2).with(pa).with(pb).with(pc).with(pci), claims)
 }
 
@@ -224,26 +316,26 @@ pub(super) fn fig9(tick: &(dyn Fn() + Sync)) -> FigureOutput {
                 pt = pt.with(st.color(1 - k.min(1) + 2 * (k / 2)));
             }
         }
-        if f == 0.01 {
-            claims.push(Claim::new(
-                "Fig. 9a-c: two coexisting limit cycles in the SW phase at (10, 6), f = 0.01",
-                "2",
-                format!(
-                    "{} (basins {}; unconverged {}, failed {:?})",
-                    t.attractors.len(),
-                    t.attractors
-                        .iter()
-                        .map(|a| fx(a.basin_fraction, 3))
-                        .collect::<Vec<_>>()
-                        .join(", "),
-                    t.unconverged,
-                    t.failed
-                ),
-                "gamma_0 = 10, eta = 6, f = 0.01, 48 initial angles at alpha = 0.325",
-                t.attractors.len() == 2,
-                "attractor search, cap 3000 periods",
-            ));
-        }
+        // Figs. 9a-c (f = 0.01) and 9d (f = 0.02) each show two coexisting cycles
+        let panel_names = if f == 0.01 { "9a-c" } else { "9d" };
+        claims.push(Claim::new(
+            &format!("Fig. {panel_names}: two coexisting limit cycles in the SW phase at (10, 6), f = {f}"),
+            "2",
+            format!(
+                "{} (basins {}; unconverged {}, failed {:?})",
+                t.attractors.len(),
+                t.attractors
+                    .iter()
+                    .map(|a| fx(a.basin_fraction, 3))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                t.unconverged,
+                t.failed
+            ),
+            &format!("gamma_0 = 10, eta = 6, f = {f}, 48 initial angles at alpha = 0.325"),
+            t.attractors.len() == 2,
+            "attractor search, cap 3000 periods",
+        ));
         panels.push(pa);
         panels.push(pt);
     }
@@ -256,4 +348,224 @@ pub(super) fn fig9(tick: &(dyn Fn() + Sync)) -> FigureOutput {
         fig = fig.with(p);
     }
     (fig, claims)
+}
+
+/// Two sweeps' cycles at one frequency are different cycles: `|d theta_ptp| > 0.05` (theta/pi)
+/// or `|d alpha_max| > 0.005`, far above the measuring error of a converged cycle (1e-7).
+fn sweeps_differ(a: &CycleMeasures, b: &CycleMeasures) -> bool {
+    (a.theta_ptp - b.theta_ptp).abs() > 0.05 || (a.alpha_max - b.alpha_max).abs() > 0.005
+}
+
+/// The local maxima of a sweep's peak-to-peak theta that stand out from both neighbours by
+/// more than 0.1 (theta/pi; a tenth of a half-turn, a clearly visible peak in Fig. 8b):
+/// their indices.
+fn prominent_peaks(ms: &[CycleMeasures]) -> Vec<usize> {
+    (1..ms.len().saturating_sub(1))
+        .filter(|&i| {
+            let (a, b, c) = (ms[i - 1].theta_ptp, ms[i].theta_ptp, ms[i + 1].theta_ptp);
+            a.is_finite() && b.is_finite() && c.is_finite() && b > a + 0.1 && b > c + 0.1
+        })
+        .collect()
+}
+
+/// Sec. V: the peaks of Fig. 8b are TB rotations coexisting with the SW oscillation.
+fn sw_peaks_claim(freqs: &[f64], up: &[CycleMeasures], down: &[CycleMeasures]) -> Claim {
+    use vesicle_ks::analysis::attractors::CycleClass;
+    let mut peaks: Vec<(f64, &str, Option<CycleClass>, Option<CycleClass>, f64)> = Vec::new();
+    for (name, this, other) in [("increasing", up, down), ("decreasing", down, up)] {
+        for i in prominent_peaks(this) {
+            peaks.push((
+                freqs[i],
+                name,
+                this[i].class,
+                other[i].class,
+                this[i].theta_ptp,
+            ));
+        }
+    }
+    peaks.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let tb = peaks
+        .iter()
+        .filter(|p| p.2 == Some(CycleClass::TbBased))
+        .count();
+    let coexist = peaks
+        .iter()
+        .filter(|p| p.2 == Some(CycleClass::TbBased) && p.3 == Some(CycleClass::SwBased))
+        .count();
+    let name = |c: Option<CycleClass>| {
+        c.and_then(|c| serde_json::to_value(c).ok())
+            .and_then(|v| v.as_str().map(String::from))
+            .unwrap_or_else(|| "none".into())
+    };
+    Claim::new(
+        "Sec. V / Fig. 8b: the peaks of the SW peak-to-peak theta are TB rotations, which coexist with the SW oscillation",
+        "peaks = TB, coexisting with SW",
+        format!(
+            "{} peaks, {tb} TB-based, {coexist} with an SW cycle on the other sweep at the same f",
+            peaks.len()
+        ),
+        "gamma_0 = 10, eta = 6, the sweeps of Fig. 8a-b",
+        !peaks.is_empty() && tb == peaks.len() && coexist >= 1,
+        format!(
+            "peaks = local maxima of a sweep's peak-to-peak theta/pi more than 0.1 above both neighbours; class of the cycle there (classify_cycle: TB-based = clockwise and back or net rotation) and of the other sweep's cycle at the same f: {}. agree = every peak TB-based and at least one with an SW cycle on the other sweep (the sweeps show a coexisting cycle only where the other sweep was trapped in it; elsewhere they neither show nor exclude one)",
+            peaks
+                .iter()
+                .map(|p| format!("f = {} ({}, ptp {}): {} / {}", fx(p.0, 4), p.1, fx(p.4, 2), name(p.2), name(p.3)))
+                .collect::<Vec<_>>()
+                .join("; ")
+        ),
+    )
+}
+
+/// Sec. IV: at (10, 8) narrow regions of two limit cycles repeatedly appear at f <~ 0.1 (the
+/// increasing and decreasing sweeps trap different cycles there).
+fn tb_regions_claim(freqs: &[f64], up: &[CycleMeasures], down: &[CycleMeasures]) -> Claim {
+    // runs of consecutive grid frequencies where the sweeps differ (as in the SW row)
+    let differ: Vec<bool> = up
+        .iter()
+        .zip(down)
+        .map(|(a, b)| sweeps_differ(a, b))
+        .collect();
+    let mut runs: Vec<(usize, usize)> = Vec::new();
+    for (i, &d) in differ.iter().enumerate() {
+        if d {
+            if runs.last().is_some_and(|r| r.1 + 1 == i) {
+                if let Some(r) = runs.last_mut() {
+                    r.1 = i;
+                }
+            } else {
+                runs.push((i, i));
+            }
+        }
+    }
+    let low: Vec<&(usize, usize)> = runs.iter().filter(|r| freqs[r.1] <= 0.1).collect();
+    let widest = low.iter().map(|r| r.1 - r.0 + 1).max().unwrap_or(0);
+    let step = (freqs[freqs.len() - 1] / freqs[0]).ln() / (freqs.len() - 1) as f64;
+    Claim::new(
+        "Sec. IV / Fig. 8c: at (10, 8) narrow regions of two limit cycles repeatedly appear at f <~ 0.1",
+        "repeated narrow regions at f <~ 0.1",
+        format!(
+            "{} separate regions at f <= 0.1 (widest {widest} grid points), {} above",
+            low.len(),
+            runs.len() - low.len()
+        ),
+        "gamma_0 = 10, eta = 8, the sweeps of Fig. 8c (80 log-spaced f, 0.005..0.3)",
+        low.len() >= 2 && widest <= 3,
+        format!(
+            "regions = runs of consecutive grid frequencies where the increasing and decreasing sweeps differ (|d theta_ptp| > 0.05 or |d alpha_max| > 0.005): {}. Grid step {:.1}% in f. agree = at least two separate regions at f <= 0.1, none wider than 3 grid points (~{:.0}% in f)",
+            runs.iter()
+                .map(|r| format!("{}..{}", fx(freqs[r.0], 4), fx(freqs[r.1], 4)))
+                .collect::<Vec<_>>()
+                .join(", "),
+            100.0 * (step.exp() - 1.0),
+            100.0 * ((3.0 * step).exp() - 1.0)
+        ),
+    )
+}
+
+/// Sec. IV: at (10, 6) the domains of the SW cycles appear and disappear via saddle-node and
+/// Hopf (for the stroboscopic map: Neimark-Sacker) bifurcations. At every jump of a sweep of
+/// Fig. 8a-b (consecutive frequencies whose cycles differ, the cycle before the jump of
+/// period 1), the cycle left behind is located by Newton and continued across the jump; the
+/// first event where it stops being stable is its end, with its type.
+fn sw_bifurcations_claim<I: vesicle_ks::integrate::Integrator + Sync>(
+    freqs: &[f64],
+    up: &[CycleMeasures],
+    down: &[CycleMeasures],
+    method: &I,
+) -> Claim {
+    use rayon::prelude::*;
+    use vesicle_ks::analysis::bifurcation::{cycle_options, follow_cycle};
+    use vesicle_ks::analysis::continuation::{BifurcationKind, ContinuationOptions, Event};
+    use vesicle_ks::analysis::fixed_points::{newton, NewtonOptions};
+    use vesicle_ks::analysis::fold::alpha_bounds;
+    // (from, to) index pairs in the sweep's direction of travel
+    let mut jumps: Vec<(&[CycleMeasures], usize, usize)> = Vec::new();
+    for i in 0..freqs.len() - 1 {
+        if up[i].period == 1 && up[i].state.len() == 2 && sweeps_differ(&up[i], &up[i + 1]) {
+            jumps.push((up, i, i + 1));
+        }
+        let j = i + 1;
+        if down[j].period == 1 && down[j].state.len() == 2 && sweeps_differ(&down[j], &down[i]) {
+            jumps.push((down, j, i));
+        }
+    }
+    let family = |f: f64| model(6.0, 0.0, 10.0, f);
+    let opts = ContinuationOptions {
+        stop_when_destabilised: true,
+        max_steps: 60,
+        ..cycle_options()
+    };
+    let ends: Vec<(f64, f64, String)> = jumps
+        .par_iter()
+        .map(|&(ms, from, to)| {
+            let (f0, f1) = (freqs[from], freqs[to]);
+            let m = family(f0);
+            let kind = StroboscopicMap::new(&m, method)
+                .ok()
+                .and_then(|map| {
+                    newton(
+                        &map,
+                        [ms[from].state[0], ms[from].state[1]],
+                        Some(ms[from].winding),
+                        alpha_bounds(),
+                        &NewtonOptions::default(),
+                    )
+                    .ok()
+                })
+                .map_or_else(
+                    || "not located by Newton".to_string(),
+                    |fp| {
+                        // past the next grid frequency by one more grid step: the cycle was
+                        // lost between them (the sweep left it), the margin for the bracket
+                        let end = f1 * (f1 / f0);
+                        let b = follow_cycle(&family, method, &fp, 1, (f0, end), &opts);
+                        match b.first_destabilising() {
+                            Some(Event::Bifurcation(x)) => {
+                                format!("{:?} at f = {}", x.kind, fx(x.parameter, 5))
+                            }
+                            Some(Event::Lost {
+                                reason, parameter, ..
+                            }) => {
+                                format!("lost ({reason:?}) at f = {}", fx(*parameter, 5))
+                            }
+                            Some(_) => "other event".to_string(),
+                            None => format!(
+                                "stable to f = {} (branch end {:?})",
+                                fx(end, 5),
+                                b.branch.end
+                            ),
+                        }
+                    },
+                );
+            (f0, f1, kind)
+        })
+        .collect();
+    let has = |k: BifurcationKind| {
+        let name = format!("{k:?} at");
+        ends.iter().any(|e| e.2.starts_with(&name))
+    };
+    let (fold, ns) = (
+        has(BifurcationKind::Fold),
+        has(BifurcationKind::NeimarkSacker),
+    );
+    Claim::new(
+        "Sec. IV: at (10, 6) the domains of the SW cycles appear or disappear via saddle-node and Hopf bifurcations",
+        "saddle-node and Hopf",
+        format!(
+            "{} jumps of the sweeps: fold {}, Neimark-Sacker (Hopf of the map) {}",
+            ends.len(),
+            if fold { "found" } else { "not found" },
+            if ns { "found" } else { "not found" }
+        ),
+        "gamma_0 = 10, eta = 6, the sweeps of Fig. 8a-b",
+        fold && ns,
+        format!(
+            "at each jump of a sweep (period-1 cycle before it), Newton on P at the last frequency and pseudo-arclength continuation towards the next one and one grid step beyond, stopping at the first destabilising event (continuation test functions: fold = multiplier +1 with a turn; Neimark-Sacker = complex pair through the unit circle): {}. agree = both a fold and a Neimark-Sacker among the ends",
+            ends.iter()
+                .map(|(a, b, k)| format!("{} -> {}: {k}", fx(*a, 4), fx(*b, 4)))
+                .collect::<Vec<_>>()
+                .join("; ")
+        ),
+    )
 }
