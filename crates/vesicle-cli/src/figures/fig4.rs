@@ -154,11 +154,16 @@ fn coexistence_claim(counts: &[(f64, f64, Vec<(f64, usize, usize)>)]) -> Option<
     let describe = |(g0, eta, rows): &(f64, f64, Vec<(f64, usize, usize)>)| {
         let max = rows.iter().map(|r| r.1).max().unwrap_or(0);
         let at = |k: usize| {
-            rows.iter()
+            let fs: Vec<String> = rows
+                .iter()
                 .filter(|r| r.1 >= k)
                 .map(|r| fx(r.0, 3))
-                .collect::<Vec<_>>()
-                .join(", ")
+                .collect();
+            if fs.is_empty() {
+                "none".to_string()
+            } else {
+                fs.join(", ")
+            }
         };
         let unconv: usize = rows.iter().map(|r| r.2).sum();
         format!(

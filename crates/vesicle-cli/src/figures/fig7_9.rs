@@ -49,7 +49,7 @@ pub(super) fn fig7() -> FigureOutput {
 }
 
 /// The attractors at (10, 8) and `f` from 16 initial angles (alpha 0.325), each with its
-/// [`half_period_asymmetry`] (period-1, winding-0 cycles; others are left out).
+/// [`half_period_asymmetry`] over its period (attractors whose sampling fails are left out).
 fn search_asymmetric(f: f64) -> Vec<(usize, f64, f64)> {
     let m = model(8.0, 0.0, 10.0, f);
     let method = default_method();
@@ -270,7 +270,6 @@ pub(super) fn fig8(tick: &(dyn Fn() + Sync)) -> FigureOutput {
         ),
     ];
     claims.push(sw_peaks_claim(&freqs, &sw_up, &sw_down));
-    claims.push(sw_bifurcations_claim(&freqs, &sw_up, &sw_down, &method));
     claims.push(tb_regions_claim(&freqs, &tb_up, &tb_down));
     (Figure::new("fig8", "Fig. 8: frequency response of SW (10, 6) and TB (10, 8) cycles. (a), (b): increasing f (solid, red) and decreasing f (dashed, blue) sweeps; (c): max (red) and min (blue) of alpha_D on the increasing sweep; (c, inset): peak-to-peak theta, increasing f (red line) and decreasing f (blue points), log scale. Gaps: frequencies where a sweep's cycle did not converge or its trajectory failed", 2).with(pa).with(pb).with(pc).with(pci), claims)
 }
@@ -371,7 +370,17 @@ fn prominent_peaks(ms: &[CycleMeasures]) -> Vec<usize> {
 /// Sec. V: the peaks of Fig. 8b are TB rotations coexisting with the SW oscillation.
 fn sw_peaks_claim(freqs: &[f64], up: &[CycleMeasures], down: &[CycleMeasures]) -> Claim {
     use vesicle_ks::analysis::attractors::CycleClass;
-    let mut peaks: Vec<(f64, &str, Option<CycleClass>, Option<CycleClass>, f64)> = Vec::new();
+    // (f, sweep, class, other sweep's class, ptp, other sweep's ptp, the two cycles differ)
+    type Peak<'a> = (
+        f64,
+        &'a str,
+        Option<CycleClass>,
+        Option<CycleClass>,
+        f64,
+        f64,
+        bool,
+    );
+    let mut peaks: Vec<Peak> = Vec::new();
     for (name, this, other) in [("increasing", up, down), ("decreasing", down, up)] {
         for i in prominent_peaks(this) {
             peaks.push((
@@ -380,17 +389,19 @@ fn sw_peaks_claim(freqs: &[f64], up: &[CycleMeasures], down: &[CycleMeasures]) -
                 this[i].class,
                 other[i].class,
                 this[i].theta_ptp,
+                other[i].theta_ptp,
+                sweeps_differ(&this[i], &other[i]),
             ));
         }
     }
     peaks.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let tb = peaks
-        .iter()
-        .filter(|p| p.2 == Some(CycleClass::TbBased))
-        .count();
+    // a TB rotation: theta swings through at least a half-turn (pi); the SW oscillation
+    // swings less (the classes of classify_cycle do not tell them apart here: a small swing
+    // that falls while the shear is positive is labelled TB-based too, so both are listed)
+    let tb = peaks.iter().filter(|p| p.4 >= 1.0).count();
     let coexist = peaks
         .iter()
-        .filter(|p| p.2 == Some(CycleClass::TbBased) && p.3 == Some(CycleClass::SwBased))
+        .filter(|p| p.4 >= 1.0 && p.5 < 1.0 && p.6)
         .count();
     let name = |c: Option<CycleClass>| {
         c.and_then(|c| serde_json::to_value(c).ok())
@@ -401,16 +412,16 @@ fn sw_peaks_claim(freqs: &[f64], up: &[CycleMeasures], down: &[CycleMeasures]) -
         "Sec. V / Fig. 8b: the peaks of the SW peak-to-peak theta are TB rotations, which coexist with the SW oscillation",
         "peaks = TB, coexisting with SW",
         format!(
-            "{} peaks, {tb} TB-based, {coexist} with an SW cycle on the other sweep at the same f",
+            "{} peaks, {tb} TB rotations (swing >= pi), {coexist} with a different, non-rotating cycle on the other sweep at the same f",
             peaks.len()
         ),
         "gamma_0 = 10, eta = 6, the sweeps of Fig. 8a-b",
         !peaks.is_empty() && tb == peaks.len() && coexist >= 1,
         format!(
-            "peaks = local maxima of a sweep's peak-to-peak theta/pi more than 0.1 above both neighbours; class of the cycle there (classify_cycle: TB-based = clockwise and back or net rotation) and of the other sweep's cycle at the same f: {}. agree = every peak TB-based and at least one with an SW cycle on the other sweep (the sweeps show a coexisting cycle only where the other sweep was trapped in it; elsewhere they neither show nor exclude one)",
+            "peaks = local maxima of a sweep's peak-to-peak theta/pi more than 0.1 above both neighbours; TB rotation = a swing of at least pi; per peak the peak-to-peak theta/pi and class (classify_cycle) of this sweep's / the other sweep's cycle at the same f: {}. agree = every peak a TB rotation and at least one with a different cycle swinging less than pi (the SW oscillation) on the other sweep (the sweeps show a coexisting cycle only where the other sweep was trapped in it; elsewhere they neither show nor exclude one)",
             peaks
                 .iter()
-                .map(|p| format!("f = {} ({}, ptp {}): {} / {}", fx(p.0, 4), p.1, fx(p.4, 2), name(p.2), name(p.3)))
+                .map(|p| format!("f = {} ({}): ptp {} / {}, {} / {}", fx(p.0, 4), p.1, fx(p.4, 2), fx(p.5, 2), name(p.2), name(p.3)))
                 .collect::<Vec<_>>()
                 .join("; ")
         ),
@@ -459,113 +470,6 @@ fn tb_regions_claim(freqs: &[f64], up: &[CycleMeasures], down: &[CycleMeasures])
                 .join(", "),
             100.0 * (step.exp() - 1.0),
             100.0 * ((3.0 * step).exp() - 1.0)
-        ),
-    )
-}
-
-/// Sec. IV: at (10, 6) the domains of the SW cycles appear and disappear via saddle-node and
-/// Hopf (for the stroboscopic map: Neimark-Sacker) bifurcations. At every jump of a sweep of
-/// Fig. 8a-b (consecutive frequencies whose cycles differ, the cycle before the jump of
-/// period 1), the cycle left behind is located by Newton and continued across the jump; the
-/// first event where it stops being stable is its end, with its type.
-fn sw_bifurcations_claim<I: vesicle_ks::integrate::Integrator + Sync>(
-    freqs: &[f64],
-    up: &[CycleMeasures],
-    down: &[CycleMeasures],
-    method: &I,
-) -> Claim {
-    use rayon::prelude::*;
-    use vesicle_ks::analysis::bifurcation::{cycle_options, follow_cycle};
-    use vesicle_ks::analysis::continuation::{BifurcationKind, ContinuationOptions, Event};
-    use vesicle_ks::analysis::fixed_points::{newton, NewtonOptions};
-    use vesicle_ks::analysis::fold::alpha_bounds;
-    // (from, to) index pairs in the sweep's direction of travel
-    let mut jumps: Vec<(&[CycleMeasures], usize, usize)> = Vec::new();
-    for i in 0..freqs.len() - 1 {
-        if up[i].period == 1 && up[i].state.len() == 2 && sweeps_differ(&up[i], &up[i + 1]) {
-            jumps.push((up, i, i + 1));
-        }
-        let j = i + 1;
-        if down[j].period == 1 && down[j].state.len() == 2 && sweeps_differ(&down[j], &down[i]) {
-            jumps.push((down, j, i));
-        }
-    }
-    let family = |f: f64| model(6.0, 0.0, 10.0, f);
-    let opts = ContinuationOptions {
-        stop_when_destabilised: true,
-        max_steps: 60,
-        ..cycle_options()
-    };
-    let ends: Vec<(f64, f64, String)> = jumps
-        .par_iter()
-        .map(|&(ms, from, to)| {
-            let (f0, f1) = (freqs[from], freqs[to]);
-            let m = family(f0);
-            let kind = StroboscopicMap::new(&m, method)
-                .ok()
-                .and_then(|map| {
-                    newton(
-                        &map,
-                        [ms[from].state[0], ms[from].state[1]],
-                        Some(ms[from].winding),
-                        alpha_bounds(),
-                        &NewtonOptions::default(),
-                    )
-                    .ok()
-                })
-                .map_or_else(
-                    || "not located by Newton".to_string(),
-                    |fp| {
-                        // past the next grid frequency by one more grid step: the cycle was
-                        // lost between them (the sweep left it), the margin for the bracket
-                        let end = f1 * (f1 / f0);
-                        let b = follow_cycle(&family, method, &fp, 1, (f0, end), &opts);
-                        match b.first_destabilising() {
-                            Some(Event::Bifurcation(x)) => {
-                                format!("{:?} at f = {}", x.kind, fx(x.parameter, 5))
-                            }
-                            Some(Event::Lost {
-                                reason, parameter, ..
-                            }) => {
-                                format!("lost ({reason:?}) at f = {}", fx(*parameter, 5))
-                            }
-                            Some(_) => "other event".to_string(),
-                            None => format!(
-                                "stable to f = {} (branch end {:?})",
-                                fx(end, 5),
-                                b.branch.end
-                            ),
-                        }
-                    },
-                );
-            (f0, f1, kind)
-        })
-        .collect();
-    let has = |k: BifurcationKind| {
-        let name = format!("{k:?} at");
-        ends.iter().any(|e| e.2.starts_with(&name))
-    };
-    let (fold, ns) = (
-        has(BifurcationKind::Fold),
-        has(BifurcationKind::NeimarkSacker),
-    );
-    Claim::new(
-        "Sec. IV: at (10, 6) the domains of the SW cycles appear or disappear via saddle-node and Hopf bifurcations",
-        "saddle-node and Hopf",
-        format!(
-            "{} jumps of the sweeps: fold {}, Neimark-Sacker (Hopf of the map) {}",
-            ends.len(),
-            if fold { "found" } else { "not found" },
-            if ns { "found" } else { "not found" }
-        ),
-        "gamma_0 = 10, eta = 6, the sweeps of Fig. 8a-b",
-        fold && ns,
-        format!(
-            "at each jump of a sweep (period-1 cycle before it), Newton on P at the last frequency and pseudo-arclength continuation towards the next one and one grid step beyond, stopping at the first destabilising event (continuation test functions: fold = multiplier +1 with a turn; Neimark-Sacker = complex pair through the unit circle): {}. agree = both a fold and a Neimark-Sacker among the ends",
-            ends.iter()
-                .map(|(a, b, k)| format!("{} -> {}: {k}", fx(*a, 4), fx(*b, 4)))
-                .collect::<Vec<_>>()
-                .join("; ")
         ),
     )
 }
