@@ -356,11 +356,7 @@ fn locking_claims() -> (Vec<Claim>, Reading) {
 /// printed windows put `k = 1, 2`; `rho ~ 1/f`), located like the paper's two, their printed
 /// widths against the narrower of those two. `computed` holds the windows already located
 /// (model centre, rotation, edges in model f/gamma_m).
-fn other_windows_claim(
-    r: &Reading,
-    computed: &[((f64, (i64, usize)), Option<(f64, f64)>, String)],
-    bounds: (f64, f64),
-) -> Claim {
+fn other_windows_claim(r: &Reading, computed: &[Located], bounds: (f64, f64)) -> Claim {
     let fam = |f: f64| model(8.0, 10.0, 5.0, f);
     let method = default_method();
     // rho = -k d / 2 for k = p/q: theta turns by -p d pi every 2 q periods (lowest terms)
@@ -432,6 +428,10 @@ fn other_windows_claim(
         "each window located like the paper's two (locked cycle by Newton on P^m at the centre guessed from rho ~ 1/f, edges as its folds, bracket 1e-8 in f/gamma_m), widths in printed units; agree = every other window located and narrower than the narrower of the paper's two (a window not located at the centre rho ~ 1/f predicts is either absent or narrower than that guess's error; it gives no width, and the row then reads no)",
     )
 }
+
+/// A located window: (model centre f/gamma_m, rotation), its edges in model f/gamma_m, and
+/// why they are missing.
+type Located = ((f64, (i64, usize)), Option<(f64, f64)>, String);
 
 /// Greatest common divisor (`gcd(0, m) = m`).
 fn gcd(a: i64, b: i64) -> i64 {

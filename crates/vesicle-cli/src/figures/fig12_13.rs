@@ -268,7 +268,7 @@ fn splitting_claim(evo: &[Distribution], theta0: f64) -> Claim {
     let agree = p.len() == 5
         && near(p[0].as_slice(), -theta0)
         && near(p[last].as_slice(), theta0)
-        && counts[1..last].iter().any(|&c| c == 2);
+        && counts[1..last].contains(&2);
     Claim::new(
         "Sec. VII: between t = n/f and (n+1/2)/f the peak at -theta_0 splits in two, which merge into a new peak at +theta_0",
         "1 peak (-theta_0) -> 2 -> 1 peak (+theta_0)",

@@ -47,7 +47,7 @@ pub(super) fn fig4(name: &str, sets: &[(f64, f64)], tick: &(dyn Fn() + Sync)) ->
     let mut claims = Vec::new();
     let mut notes: Vec<String> = Vec::new();
     // per set: (gamma_0, eta, [(f, attractors, unconverged)])
-    let mut counts: Vec<(f64, f64, Vec<(f64, usize, usize)>)> = Vec::new();
+    let mut counts: Vec<SetCounts> = Vec::new();
     for &(g0, eta) in sets {
         let mut row_counts = Vec::new();
         // slots: the first attractor of each class, unconverged/failed, then a second (or
@@ -143,15 +143,18 @@ pub(super) fn fig4(name: &str, sets: &[(f64, f64)], tick: &(dyn Fn() + Sync)) ->
     (fig, claims)
 }
 
+/// One set's attractor counts: (gamma_0, eta_in, per row (f, attractors, unconverged)).
+type SetCounts = (f64, f64, Vec<(f64, usize, usize)>);
+
 /// Sec. IV: at middle f three or more limit cycles can coexist at high eta_in (SW, TB): the
 /// attractor counts per row of the sets with eta_in >= 6 (TB or SW in steady flow at their
 /// gamma_0, Fig. 3a), with the low-eta (1, 1) for contrast where the figure has it.
-fn coexistence_claim(counts: &[(f64, f64, Vec<(f64, usize, usize)>)]) -> Option<Claim> {
+fn coexistence_claim(counts: &[SetCounts]) -> Option<Claim> {
     let high: Vec<_> = counts.iter().filter(|c| c.1 >= 6.0).collect();
     if high.is_empty() {
         return None;
     }
-    let describe = |(g0, eta, rows): &(f64, f64, Vec<(f64, usize, usize)>)| {
+    let describe = |(g0, eta, rows): &SetCounts| {
         let max = rows.iter().map(|r| r.1).max().unwrap_or(0);
         let at = |k: usize| {
             let fs: Vec<String> = rows
@@ -176,12 +179,12 @@ fn coexistence_claim(counts: &[(f64, f64, Vec<(f64, usize, usize)>)]) -> Option<
     let contrast = counts
         .iter()
         .filter(|c| c.1 < 6.0)
-        .map(|c| describe(c))
+        .map(&describe)
         .collect::<Vec<_>>();
     Some(Claim::new(
         "Sec. IV: at middle f three or more limit cycles can coexist at high eta_in (SW, TB); at low eta_in two cycles only at high f",
         ">= 3 at middle f for high eta_in",
-        high.iter().map(|c| describe(*c)).collect::<Vec<_>>().join("; "),
+        high.iter().map(|c| describe(c)).collect::<Vec<_>>().join("; "),
         &format!(
             "{}; 32 initial angles at alpha = 0.325, 15 log-spaced f in 0.01..0.5",
             high.iter()
