@@ -18,11 +18,12 @@
 //! `|mu| = 2` and unrelaxed seeds on the `theta` grid reach it.
 
 use super::error::AnalysisError;
-use super::strobe::{eigenvalues, reduce_theta_over_pi, state_distance, StroboscopicMap};
+use super::strobe::{eigenvalues, matrix2, reduce_theta_over_pi, state_distance, StroboscopicMap};
 use crate::error::IntegrateError;
 use crate::integrate::Integrator;
 use crate::model::VectorField;
 use crate::parallel::*;
+use nalgebra::Vector2;
 use serde::Serialize;
 use std::f64::consts::PI;
 
@@ -171,19 +172,21 @@ fn norm<const N: usize>(v: &[f64; N]) -> f64 {
     v.iter().fold(0.0, |m, x| m.max(x.abs()))
 }
 
-/// Solves `(A) x = b` for 1x1 and 2x2 `A`; `None` when singular.
+/// Solves `A x = b` for 1x1 and 2x2 `A` (nalgebra's LU with partial pivoting); `None` when
+/// `A` is singular to working precision, `|det A| <= 1e-14 max|a_ij|^2` (the determinant's
+/// own rounding error is about `eps max|a_ij|^2 = 2e-16 max|a_ij|^2`; at `1e-14` the
+/// Newton step would be dominated by it).
 pub(crate) fn solve<const N: usize>(a: &[[f64; N]; N], b: &[f64; N]) -> Option<[f64; N]> {
     match N {
         1 => (a[0][0] != 0.0).then(|| std::array::from_fn(|_| b[0] / a[0][0])),
         2 => {
-            let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
-            let scale = a.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
-            if det.is_nan() || det.abs() <= 1e-14 * scale * scale {
+            let a = matrix2(a);
+            let det = a.determinant();
+            if det.is_nan() || det.abs() <= 1e-14 * a.amax().powi(2) {
                 return None;
             }
-            let x0 = (b[0] * a[1][1] - b[1] * a[0][1]) / det;
-            let x1 = (a[0][0] * b[1] - a[1][0] * b[0]) / det;
-            Some(std::array::from_fn(|i| if i == 0 { x0 } else { x1 }))
+            let x = a.lu().solve(&Vector2::new(b[0], b[1]))?;
+            Some(std::array::from_fn(|i| x[i]))
         }
         _ => None,
     }

@@ -3,10 +3,12 @@
 //! oscillate with theta bounded) — and, in TT, the fixed point `(alpha_ss, theta_ss)` with
 //! `theta_ss = 0.5 arccos(1/B(alpha_ss))` (MODEL.md).
 
+use super::strobe::matrix2;
 use crate::error::IntegrateError;
 use crate::model::{
     tank_treading_angle, Deformable, ShapeFunctions, ShearProtocol, VectorField, Viscosities,
 };
+use nalgebra::Vector2;
 use serde::Serialize;
 
 /// Dynamical phase in steady shear.
@@ -95,9 +97,8 @@ pub fn classify<S: ShapeFunctions + Clone>(
         let (a, t) = newton_fixed_point(&model, *sol.y.last().unwrap());
         let j = model.jacobian(0.0, &[a, t]);
         let v = model.rhs(0.0, &[a, t]);
-        let tr = j[0][0] + j[1][1];
-        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-        v[0].abs().max(v[1].abs()) < 1e-10 && tr < 0.0 && det > 0.0
+        let j = matrix2(&j);
+        v[0].abs().max(v[1].abs()) < 1e-10 && j.trace() < 0.0 && j.determinant() > 0.0
     };
     if hi - lo < 1e-7 || decaying {
         let (alpha_ss, theta_n) = newton_fixed_point(&model, *sol.y.last().unwrap());
@@ -139,13 +140,15 @@ pub fn classify<S: ShapeFunctions + Clone>(
 fn newton_fixed_point<M: VectorField<2>>(model: &M, mut y: [f64; 2]) -> (f64, f64) {
     for _ in 0..20 {
         let f = model.rhs(0.0, &y);
-        let j = model.jacobian(0.0, &y);
-        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+        let j = matrix2(&model.jacobian(0.0, &y));
+        let det = j.determinant();
         if det == 0.0 || !det.is_finite() {
             break;
         }
-        let dx = (f[0] * j[1][1] - f[1] * j[0][1]) / det;
-        let dy = (j[0][0] * f[1] - j[1][0] * f[0]) / det;
+        let Some(d) = j.lu().solve(&Vector2::new(f[0], f[1])) else {
+            break;
+        };
+        let (dx, dy) = (d[0], d[1]);
         y = [y[0] - dx, y[1] - dy];
         if dx.abs() + dy.abs() < 1e-15 {
             break;
@@ -370,8 +373,7 @@ impl SteadyBifurcations {
 pub fn first_lyapunov<M: VectorField<2>>(model: &M, y0: [f64; 2]) -> f64 {
     use num_complex::Complex64 as C;
     let a = model.jacobian(0.0, &y0);
-    let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
-    let omega = det.sqrt();
+    let omega = matrix2(&a).determinant().sqrt();
     let i = C::new(0.0, 1.0);
     // q: (A - i omega) q = 0 -> q = (a01, i omega - a00) (or from the second row).
     let q = if a[0][1].abs() > 1e-300 {

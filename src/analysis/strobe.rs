@@ -37,6 +37,7 @@ use super::error::AnalysisError;
 use crate::error::IntegrateError;
 use crate::integrate::{Integrator, Samples};
 use crate::model::{DomainViolation, ShearProtocol, VectorField};
+use nalgebra::Matrix2;
 use std::f64::consts::PI;
 
 /// Index of the `theta` component of a model's state (the last one for every model).
@@ -343,34 +344,42 @@ impl<const N: usize, const K: usize, M: VectorField<N>> VectorField<K> for Varia
     }
 }
 
+/// A row-major `[[f64; N]; N]` (how models return Jacobians) with `N = 2` as nalgebra's
+/// `Matrix2` (the caller checks `N`).
+pub(crate) fn matrix2<const N: usize>(m: &[[f64; N]; N]) -> Matrix2<f64> {
+    debug_assert_eq!(N, 2);
+    Matrix2::new(m[0][0], m[0][1], m[1][0], m[1][1])
+}
+
 /// Eigenvalues `(re, im)` of a 1x1 or 2x2 matrix (the Floquet multipliers of a fixed point
-/// of the map), largest modulus first.
+/// of the map), largest modulus first (ties: larger real part, then larger imaginary part
+/// first, so a complex pair is listed `re + i im`, `re - i im`).
+///
+/// The 2x2 case is nalgebra's real Schur form (`complex_eigenvalues`): a Givens rotation
+/// triangulates a matrix with real eigenvalues, a complex pair comes from the discriminant
+/// `((m00 - m11)/2)^2 + m01 m10`, which unlike `tr^2/4 - det` does not cancel when the two
+/// multipliers are nearly equal (at a fold both are near 1). A multiplier far below the
+/// other is accurate to about `1e-16 |M|` absolutely, not relatively: so is the closed form
+/// `det / (tr/2 + sqrt(tr^2/4 - det))` this replaced, whose `det` cancels as much, and so is
+/// any eigenvalue of a matrix whose entries carry rounding errors of that size
+/// (`tests::eigenvalue_accuracy_against_exact`).
 pub fn eigenvalues<const N: usize>(m: &[[f64; N]; N]) -> Vec<(f64, f64)> {
-    match N {
+    let mut ev: Vec<(f64, f64)> = match N {
         1 => vec![(m[0][0], 0.0)],
-        2 => {
-            let tr = m[0][0] + m[1][1];
-            let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-            let disc = 0.25 * tr * tr - det;
-            let mut ev = if disc >= 0.0 {
-                let s = disc.sqrt();
-                // Stable form: the large root from the sum, the small one from det / large.
-                let big = 0.5 * tr + s.copysign(tr);
-                let small = if big != 0.0 {
-                    det / big
-                } else {
-                    0.5 * tr - s.copysign(tr)
-                };
-                vec![(big, 0.0), (small, 0.0)]
-            } else {
-                let s = (-disc).sqrt();
-                vec![(0.5 * tr, s), (0.5 * tr, -s)]
-            };
-            ev.sort_by(|a, b| b.0.hypot(b.1).total_cmp(&a.0.hypot(a.1)));
-            ev
-        }
+        2 => matrix2(m)
+            .complex_eigenvalues()
+            .iter()
+            .map(|z| (z.re, z.im))
+            .collect(),
         _ => Vec::new(),
-    }
+    };
+    ev.sort_by(|a, b| {
+        b.0.hypot(b.1)
+            .total_cmp(&a.0.hypot(a.1))
+            .then(b.0.total_cmp(&a.0))
+            .then(b.1.total_cmp(&a.1))
+    });
+    ev
 }
 
 #[cfg(test)]
@@ -398,6 +407,50 @@ mod tests {
         // Tiny multiplier next to a large one keeps its relative accuracy.
         let ev = eigenvalues(&[[1.0, 0.3], [0.0, 1e-14]]);
         assert!((ev[1].0 - 1e-14).abs() < 1e-28);
+    }
+
+    /// `S D S^-1` with `S = [[2, 1], [1, 1]]` (`S^-1 = [[1, -1], [-1, 2]]`) and `D` the real
+    /// block of the eigenvalues `l1, l2` or of the pair `a +- i b`: every entry is a dyadic
+    /// number with few bits, so the matrix is exact in f64 and its eigenvalues are known.
+    fn similar(d: [[f64; 2]; 2]) -> [[f64; 2]; 2] {
+        let (s, si) = ([[2.0, 1.0], [1.0, 1.0]], [[1.0, -1.0], [-1.0, 2.0]]);
+        let mul = |a: [[f64; 2]; 2], b: [[f64; 2]; 2]| -> [[f64; 2]; 2] {
+            std::array::from_fn(|r| std::array::from_fn(|c| a[r][0] * b[0][c] + a[r][1] * b[1][c]))
+        };
+        mul(mul(s, d), si)
+    }
+
+    /// nalgebra's eigenvalues on matrices with known spectra: a multiplier 2^-30 next to 0.75
+    /// (the contracting shape direction), two multipliers 2^-20 apart near 1 (a fold), a
+    /// complex pair 2^-19 off the real axis. Error budget (Bauer-Fike): a backward-stable 2x2
+    /// Schur step perturbs `M` by at most about `4 eps |M|`, moved into an eigenvalue by at most
+    /// `kappa_2(S) = ((3 + sqrt 5)/2)^2 = 6.85`: `|d lambda| <= 6.85 * 4 eps |M|_F`.
+    #[test]
+    fn eigenvalue_accuracy_against_exact() {
+        let (tiny, gap, b) = (2f64.powi(-30), 2f64.powi(-20), 2f64.powi(-20));
+        let cases = [
+            (
+                similar([[0.75, 0.0], [0.0, tiny]]),
+                [(0.75, 0.0), (tiny, 0.0)],
+            ),
+            (
+                similar([[1.0, 0.0], [0.0, 1.0 - gap]]),
+                [(1.0, 0.0), (1.0 - gap, 0.0)],
+            ),
+            (similar([[0.5, -b], [b, 0.5]]), [(0.5, b), (0.5, -b)]),
+        ];
+        for (m, exact) in cases {
+            let norm = m.iter().flatten().map(|x| x * x).sum::<f64>().sqrt();
+            let budget = 6.86 * 4.0 * f64::EPSILON * norm;
+            let ev = eigenvalues(&m);
+            for (got, want) in ev.iter().zip(exact) {
+                let err = (got.0 - want.0).hypot(got.1 - want.1);
+                assert!(
+                    err <= budget,
+                    "{m:?}: {got:?} vs {want:?}, error {err:e} > {budget:e}"
+                );
+            }
+        }
     }
 
     /// The variational Jacobian agrees with central differences. Error budget: the
