@@ -123,13 +123,30 @@ pub enum SdeMethod {
     Heun,
 }
 
+/// Evaluates `$body` with `$m` bound to the integrator (a `&impl SdeIntegrator`) that the
+/// [`SdeMethod`] `$method` names: one `match`, one arm per variant, each arm monomorphised
+/// (static dispatch, as [`crate::with_model!`] does for models). Every method of
+/// [`SdeMethod`] that needs the concrete integrator goes through it, so a new method is one
+/// new arm here (and a file and a registry line).
+macro_rules! with_sde_method {
+    ($method:expr, |$m:ident| $body:expr) => {
+        match $method {
+            SdeMethod::EulerMaruyama => {
+                let $m = &euler_maruyama::EulerMaruyama;
+                $body
+            }
+            SdeMethod::Heun => {
+                let $m = &heun::Heun;
+                $body
+            }
+        }
+    };
+}
+
 impl SdeMethod {
     /// Registry name.
     pub fn name(self) -> &'static str {
-        match self {
-            Self::EulerMaruyama => euler_maruyama::EulerMaruyama.name(),
-            Self::Heun => heun::Heun.name(),
-        }
+        with_sde_method!(self, |m| m.name())
     }
     /// The method with this registry name.
     pub fn from_name(name: &str) -> Option<Self> {
@@ -150,19 +167,9 @@ impl SdeMethod {
         out: &mut [f64],
         dw: W,
     ) -> Result<u64, IntegrateError> {
-        match self {
-            Self::EulerMaruyama => integrate_path(
-                &euler_maruyama::EulerMaruyama,
-                problem,
-                t0,
-                x0,
-                stops,
-                dt,
-                out,
-                dw,
-            ),
-            Self::Heun => integrate_path(&heun::Heun, problem, t0, x0, stops, dt, out, dw),
-        }
+        with_sde_method!(self, |m| integrate_path(
+            m, problem, t0, x0, stops, dt, out, dw
+        ))
     }
     /// Integrates one lane group with this method (static dispatch; see
     /// [`lanes::integrate_lanes`]).
@@ -177,21 +184,9 @@ impl SdeMethod {
         out: &mut [Lanes],
         rngs: &mut [rng::StreamRng; lanes::LANES],
     ) -> Result<lanes::LaneOutcome, IntegrateError> {
-        match self {
-            Self::EulerMaruyama => lanes::integrate_lanes(
-                &euler_maruyama::EulerMaruyama,
-                problem,
-                t0,
-                x0,
-                stops,
-                dt,
-                out,
-                rngs,
-            ),
-            Self::Heun => {
-                lanes::integrate_lanes(&heun::Heun, problem, t0, x0, stops, dt, out, rngs)
-            }
-        }
+        with_sde_method!(self, |m| lanes::integrate_lanes(
+            m, problem, t0, x0, stops, dt, out, rngs
+        ))
     }
 }
 

@@ -140,3 +140,46 @@ fn registry_round_trips() {
     }
     assert_eq!(SdeMethod::from_name("rk4"), None);
 }
+
+/// `SdeMethod`'s dispatch (`with_sde_method!`) runs the integrator its variant names: for each
+/// variant, `SdeMethod::integrate_path` and `SdeMethod::integrate_lanes` give the same bits as
+/// the free drivers called with that integrator directly, on the same noise (a seeded normal
+/// stream for the path, the same stream seeds for the lanes). A variant mapped to the wrong
+/// integrator gives other bits (the two methods differ by `O(h)` per step).
+#[test]
+fn dispatch_runs_the_named_integrator() {
+    fn check<I: SdeIntegrator>(m: SdeMethod, direct: &I) {
+        assert_eq!(m.name(), direct.name());
+        let p = AdditiveNoise {
+            model: FixedShape::jeffery(&PaperFitV09, ShearProtocol::oscillatory(1.0, 0.1)),
+            diffusion: 0.05,
+        };
+        let stops = [1.0, 4.5, 10.0];
+        let path = |dispatch: bool| {
+            let mut rng = StreamRng::new(7, 0);
+            let dw = move |h: f64| h.sqrt() * rng.normal();
+            let mut out = [0.0; 3];
+            let steps = if dispatch {
+                m.integrate_path(&p, 0.0, 0.3, &stops, 1e-2, &mut out, dw)
+            } else {
+                integrate_path(direct, &p, 0.0, 0.3, &stops, 1e-2, &mut out, dw)
+            };
+            (steps.unwrap(), out.map(f64::to_bits))
+        };
+        assert_eq!(path(true), path(false), "{}: path", m.name());
+        let lanes = |dispatch: bool| {
+            let x0 = Lanes(std::array::from_fn(|l| 0.1 * l as f64 - 0.3));
+            let mut rngs = std::array::from_fn(|l| StreamRng::new(3, l as u64));
+            let mut out = [Lanes::splat(0.0); 3];
+            let outcome = if dispatch {
+                m.integrate_lanes(&p, 0.0, x0, &stops, 1e-2, &mut out, &mut rngs)
+            } else {
+                lanes::integrate_lanes(direct, &p, 0.0, x0, &stops, 1e-2, &mut out, &mut rngs)
+            };
+            (outcome.unwrap().steps, out.map(|v| v.0.map(f64::to_bits)))
+        };
+        assert_eq!(lanes(true), lanes(false), "{}: lanes", m.name());
+    }
+    check(SdeMethod::EulerMaruyama, &euler_maruyama::EulerMaruyama);
+    check(SdeMethod::Heun, &heun::Heun);
+}
