@@ -10,7 +10,7 @@ fuzz_target!(|data: &[u8]| {
     let args = data
         .split(|&b| b == 0)
         .map(|a| std::ffi::OsString::from_vec(a.to_vec()));
-    if let Err(message) = vesicle_cli::parse_args(args) {
-        assert!(!message.is_empty());
+    if let Err(e) = vesicle_cli::parse_args(args) {
+        assert!(!e.to_string().is_empty());
     }
 });

@@ -5,4 +5,4 @@
 mod cli;
 mod figures;
 
-pub use cli::{main, parse_args};
+pub use cli::{main, parse_args, ArgsError};

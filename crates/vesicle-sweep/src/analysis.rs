@@ -148,8 +148,9 @@ pub struct Row {
 }
 
 impl Analysis {
-    /// Checks the options (before any point runs).
-    pub fn check(&self) -> Result<(), String> {
+    /// Checks the options (before any point runs); [`DocError::Invalid`] names the option and
+    /// its allowed values.
+    pub fn check(&self) -> Result<(), DocError> {
         if let Analysis::Distribution { method, .. } = self {
             dist_method(method)?;
         }
@@ -255,14 +256,9 @@ impl Analysis {
                 periods,
                 phase,
                 bins,
-            } => documents::distribution(
-                scene,
-                dist_method(method).map_err(DocError::Invalid)?,
-                *periods,
-                *phase,
-                *bins,
-                limit,
-            ),
+            } => {
+                documents::distribution(scene, dist_method(method)?, *periods, *phase, *bins, limit)
+            }
         }
     }
 
@@ -395,13 +391,13 @@ impl Analysis {
     }
 }
 
-fn dist_method(name: &str) -> Result<DistMethod, String> {
+fn dist_method(name: &str) -> Result<DistMethod, DocError> {
     match name {
         "fokker-planck" => Ok(DistMethod::FokkerPlanck),
         "ensemble" => Ok(DistMethod::Ensemble),
-        other => Err(format!(
+        other => Err(DocError::Invalid(format!(
             "invalid method = {other:?}: allowed \"fokker-planck\" or \"ensemble\""
-        )),
+        ))),
     }
 }
 

@@ -298,10 +298,10 @@ impl Failure {
             message: message.into(),
         }
     }
-    fn io(message: impl Into<String>) -> Self {
+    fn io(message: impl std::fmt::Display) -> Self {
         Failure {
             code: 1,
-            message: message.into(),
+            message: message.to_string(),
         }
     }
 }
@@ -320,20 +320,34 @@ fn negative_numbers(cmd: clap::Command) -> clap::Command {
     .mut_subcommands(negative_numbers)
 }
 
+/// Why [`parse_args`] refused an argument list; its `Display` is the message `vesicle` prints.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ArgsError {
+    /// clap refused the arguments (or they ask for help or the version, which `vesicle`
+    /// prints instead of running: [`clap::Error::use_stderr`] tells them apart).
+    #[error("{0}")]
+    Clap(#[from] clap::Error),
+    /// The global `--max-work` is out of its range.
+    #[error("{0}")]
+    WorkLimit(String),
+}
+
 /// Parses an argument list (without the program name) as `vesicle` does, and checks the
 /// global `--max-work`, without running anything: `Ok` for a command `vesicle` would start,
 /// `Err` with the message it would print (help and version requests included). For the fuzz
 /// target of the argument layer.
-pub fn parse_args<I>(args: I) -> Result<(), String>
+pub fn parse_args<I>(args: I) -> Result<(), ArgsError>
 where
     I: IntoIterator<Item = std::ffi::OsString>,
 {
     let argv = std::iter::once(std::ffi::OsString::from("vesicle")).chain(args);
     let cli = negative_numbers(Cli::command())
         .try_get_matches_from(argv)
-        .and_then(|m| Cli::from_arg_matches(&m))
-        .map_err(|e| e.to_string())?;
-    work_limit(cli.max_work).map(|_| ()).map_err(|f| f.message)
+        .and_then(|m| Cli::from_arg_matches(&m))?;
+    work_limit(cli.max_work)
+        .map(|_| ())
+        .map_err(|f| ArgsError::WorkLimit(f.message))
 }
 
 /// Parses the command line, runs it, and returns the exit code.
@@ -424,7 +438,7 @@ fn bench_noise(trajectories: usize, periods: usize, out: &std::path::Path) -> Re
         trajectories,
         periods,
     })
-    .map_err(|message| Failure { code: 1, message })?;
+    .map_err(Failure::io)?;
     let md = r.markdown();
     output::write_stdout(&md)?;
     std::fs::create_dir_all(out)

@@ -7,7 +7,10 @@
 //! final-time error is recorded too. Time: the minimum and the median of repeated runs after
 //! one warm-up (these machines are noisy: rank by the minimum). Nothing here asserts a time.
 
+mod error;
 pub mod noise;
+
+pub use error::BenchError;
 
 use serde::Serialize;
 use std::time::Instant;
@@ -291,30 +294,28 @@ pub fn batch(
     thetas: &[f64],
     method: &Method,
     threads: usize,
-) -> Result<(f64, Vec<f64>), String> {
+) -> Result<(f64, Vec<f64>), BenchError> {
     use rayon::prelude::*;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
-        .map_err(|e| e.to_string())?;
+        .map_err(BenchError::pool(threads))?;
     let mut scenes: Vec<Scene> = Vec::with_capacity(thetas.len());
     for &th in thetas {
         let mut spec = scene.spec().clone();
         spec.initial.theta = th;
         let end = scene.times().last().copied().unwrap_or(0.0);
-        let s = Scene::new(spec)
-            .and_then(|s| s.with_times(vec![end]))
-            .map_err(|e| e.to_string())?;
+        let s = Scene::new(spec).and_then(|s| s.with_times(vec![end]))?;
         scenes.push(s);
     }
-    let run = || -> Result<Vec<f64>, String> {
+    let run = || -> Result<Vec<f64>, BenchError> {
         pool.install(|| {
             scenes
                 .par_iter()
                 .map(|s| {
                     s.run_with(method)
                         .map(|t| t.samples.theta()[0])
-                        .map_err(|e| e.to_string())
+                        .map_err(BenchError::integrate("batch"))
                 })
                 .collect()
         })

@@ -15,6 +15,7 @@
 //! Times are wall-clock minima of one run each (no repeats: the ensemble takes seconds); the
 //! ratio is what the report is about. Nothing here asserts a time.
 
+use super::BenchError;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -78,14 +79,12 @@ pub struct NoiseBench {
 }
 
 /// Runs the benchmark (module docs).
-pub fn run(opts: NoiseBenchOptions) -> Result<NoiseBench, String> {
+pub fn run(opts: NoiseBenchOptions) -> Result<NoiseBench, BenchError> {
     let chi = 1000.0;
     let f = 0.1;
     let model = FixedShape::jeffery(&PaperFitV09, ShearProtocol::oscillatory(1.0, f));
     let d = 1.0 / chi;
-    fn fail(what: &'static str) -> impl Fn(vesicle_ks::error::IntegrateError) -> String {
-        move |e| format!("{what}: {e}")
-    }
+    let fail = BenchError::integrate;
     let mut tight = FokkerPlanck::new(&model, d, 2 * modes_for(chi)).map_err(fail("tight FP"))?;
     tight.tol = 1e-11;
     let (st, _, _) = tight
@@ -125,7 +124,7 @@ pub fn run(opts: NoiseBenchOptions) -> Result<NoiseBench, String> {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
-            .map_err(|e| e.to_string())?;
+            .map_err(BenchError::pool(threads))?;
         let start = Instant::now();
         let ens = pool
             .install(|| ensemble::run(&problem, &cfg, &[stop], &|_| {}))
