@@ -7,6 +7,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
+use vesicle_ks::integrate::diffsol::{Diffsol, Scheme};
 use vesicle_ks::integrate::rk4::Rk4;
 use vesicle_ks::integrate::Integrator;
 use vesicle_ks::integrate::{Explicit, Pair};
@@ -129,6 +130,33 @@ fn bench(c: &mut Criterion) {
                 b.iter(|| {
                     black_box(
                         m.integrate(&model, 0.0, black_box([0.325, 0.0]), &[100.0])
+                            .unwrap(),
+                    )
+                })
+            },
+        );
+    }
+
+    // Issue 14, item 5: diffsol's tsit45 at rtol 1e-12 on the TT scene, to one stop and to
+    // the scene's 200 sample stops (`set_stop_time` at each): time / steps against
+    // 6 x rhs/deformable (FSAL: six new stages per step) is diffsol's cost per step beyond
+    // the RHS; the two stop counts separate the stop handling from the step itself.
+    let tsit = Diffsol::new(Scheme::Tsit45, 1e-12, 1e-14);
+    let samples: Vec<f64> = (1..=200).map(|k| k as f64 * 0.5).collect();
+    for (label, stops) in [("1_stop", vec![100.0]), ("200_stops", samples)] {
+        let stats = tsit
+            .integrate(&model, 0.0, [0.325, 0.0], &stops)
+            .unwrap()
+            .stats;
+        c.bench_function(
+            &format!(
+                "solve/tsit45_tt_rtol1e-12_{label}_{}_steps_{}_rhs",
+                stats.steps, stats.rhs_evals
+            ),
+            |b| {
+                b.iter(|| {
+                    black_box(
+                        tsit.integrate(&model, 0.0, black_box([0.325, 0.0]), &stops)
                             .unwrap(),
                     )
                 })

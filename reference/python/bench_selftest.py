@@ -227,6 +227,26 @@ def check_arguments():
             raised.append(name)
     check("arguments", raised == list(bad), f"ValueError for: {', '.join(raised)}")
 
+    # a warm-up slower than the per-configuration limit is an error row, not repeated
+    slow = peers.run_peer(TT, "scipy-DOP853", 1e-6, 1e-8, ts, 3, time_limit=1e-9)
+    fast = peers.run_peer(TT, "scipy-DOP853", 1e-6, 1e-8, ts, 3, time_limit=60.0)
+    check(
+        "time limit",
+        "time limit" in (slow.get("error") or "")
+        and slow.get("timed_out") is True
+        and fast.get("error") is None
+        and fast["repeats"] == 3
+        and fast["wall_min"] <= fast["wall_median"] <= fast["wall_max"],
+        f"limit 1e-9 s: {slow.get('error')}; limit 60 s: {fast.get('repeats')} repeats",
+    )
+    # a repeat budget already spent after the first timed run stops the repeats there
+    capped = peers.run_peer(TT, "scipy-DOP853", 1e-6, 1e-8, ts, 5, repeat_budget=0.0)
+    check(
+        "repeat budget",
+        capped.get("error") is None and capped["repeats"] == 1,
+        f"budget 0 s: {capped.get('repeats')} repeats of 5 asked",
+    )
+
     saved = {k: sys.modules.get(k) for k in ("sksundae",)}
     sys.modules["sksundae"] = None  # makes `import sksundae` raise ImportError
     try:

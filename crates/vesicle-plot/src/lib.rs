@@ -22,6 +22,22 @@ pub enum Style {
     Points,
 }
 
+/// The marker drawn at every point of a series.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Marker {
+    /// Filled circle.
+    Circle,
+    /// Filled square.
+    Square,
+    /// Filled upward triangle.
+    Triangle,
+    /// Filled diamond.
+    Diamond,
+    /// Cross (two strokes).
+    Cross,
+}
+
 /// One curve of a panel.
 #[derive(Debug, Clone, Serialize)]
 pub struct Series {
@@ -35,6 +51,16 @@ pub struct Series {
     pub style: Style,
     /// Palette index (`None`: the series' position in the panel).
     pub color: Option<usize>,
+    /// Explicit colour `(r, g, b)`, overriding the palette (colour families per group).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rgb: Option<(u8, u8, u8)>,
+    /// Marker at every point (`None`: lines plain, points as circles).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub marker: Option<Marker>,
+    /// A horizontal band `(lo, hi)` through every point (e.g. the min-max of repeated
+    /// timings), drawn as a whisker with end caps.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub x_band: Option<Vec<(f64, f64)>>,
 }
 
 impl Series {
@@ -46,6 +72,9 @@ impl Series {
             y,
             style: Style::Line,
             color: None,
+            rgb: None,
+            marker: None,
+            x_band: None,
         }
     }
     /// Markers.
@@ -56,6 +85,9 @@ impl Series {
             y,
             style: Style::Points,
             color: None,
+            rgb: None,
+            marker: None,
+            x_band: None,
         }
     }
     /// A dashed line.
@@ -66,11 +98,29 @@ impl Series {
             y,
             style: Style::Dashed,
             color: None,
+            rgb: None,
+            marker: None,
+            x_band: None,
         }
     }
     /// Sets the palette index.
     pub fn color(mut self, index: usize) -> Self {
         self.color = Some(index);
+        self
+    }
+    /// Sets an explicit colour.
+    pub fn rgb(mut self, r: u8, g: u8, b: u8) -> Self {
+        self.rgb = Some((r, g, b));
+        self
+    }
+    /// Sets the marker.
+    pub fn marker(mut self, m: Marker) -> Self {
+        self.marker = Some(m);
+        self
+    }
+    /// Sets a horizontal band per point (same length as `x`).
+    pub fn x_band(mut self, band: Vec<(f64, f64)>) -> Self {
+        self.x_band = Some(band);
         self
     }
 }
@@ -278,7 +328,7 @@ fn range(
     panel: &Panel,
     fixed: Option<(f64, f64)>,
     log: bool,
-    pick: impl Fn(&Series) -> &Vec<f64>,
+    pick: impl Fn(&Series) -> Vec<f64>,
 ) -> (f64, f64) {
     if let Some((lo, hi)) = fixed {
         let lo = transform(lo, log).unwrap_or(0.0);
@@ -288,7 +338,7 @@ fn range(
     let vals = panel
         .series
         .iter()
-        .flat_map(|s| pick(s).iter().filter_map(|&v| transform(v, log)));
+        .flat_map(|s| pick(s).into_iter().filter_map(|v| transform(v, log)));
     let (lo, hi) = vals.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
         (l.min(v), h.max(v))
     });
@@ -382,6 +432,16 @@ fn legend_corner(
             pts.push(p);
             prev = Some(p);
         }
+        // Whiskers of an x band are data too: sample each along its length.
+        for (&(lo, hi), &y) in s.x_band.iter().flatten().zip(&s.y) {
+            if let (Some(a), Some(b), Some(y)) =
+                (transform(lo, lx), transform(hi, lx), transform(y, ly))
+            {
+                let (a, b, y) = ((a - x0) / sx, (b - x0) / sx, (y - y0) / sy);
+                let n = ((b - a).abs() * 200.0).ceil().min(10_000.0) as usize;
+                pts.extend((0..=n).map(|i| (a + (b - a) * i as f64 / n.max(1) as f64, y)));
+            }
+        }
     }
     let free = |left: bool, top: bool, pts: &[(f64, f64)]| {
         !pts.iter().any(|&(x, y)| {
@@ -415,8 +475,12 @@ fn draw_panel<DB: DrawingBackend>(
     panel: &Panel,
     area: &DrawingArea<DB, Shift>,
 ) -> Result<(), String> {
-    let (x0, x1) = range(panel, panel.x_range, panel.log_x, |s| &s.x);
-    let (y0, y1) = range(panel, panel.y_range, panel.log_y, |s| &s.y);
+    // The x range holds every whisker of an `x_band` too, so no band is clipped.
+    let (x0, x1) = range(panel, panel.x_range, panel.log_x, |s| {
+        let band = s.x_band.iter().flatten().flat_map(|&(lo, hi)| [lo, hi]);
+        s.x.iter().copied().chain(band).collect()
+    });
+    let (y0, y1) = range(panel, panel.y_range, panel.log_y, |s| s.y.clone());
     let (w, h) = area.dim_in_pixel();
     let (corner, y1) = legend_corner(panel, (x0, x1), (y0, y1), (w as f64, h as f64));
     let mut chart = ChartBuilder::on(area)
@@ -450,7 +514,32 @@ fn draw_panel<DB: DrawingBackend>(
         .map_err(|e| e.to_string())?;
     let mut legend = false;
     for (i, s) in panel.series.iter().enumerate() {
-        let color = PALETTE[s.color.unwrap_or(i) % PALETTE.len()];
+        let color = match s.rgb {
+            Some((r, g, b)) => RGBColor(r, g, b),
+            None => PALETTE[s.color.unwrap_or(i) % PALETTE.len()],
+        };
+        if let Some(band) = &s.x_band {
+            for ((&(lo, hi), &y), &x) in band.iter().zip(&s.y).zip(&s.x) {
+                let (Some(a), Some(b), Some(y), Some(_)) = (
+                    transform(lo, lx),
+                    transform(hi, lx),
+                    transform(y, ly),
+                    transform(x, lx),
+                ) else {
+                    continue;
+                };
+                let cap = 0.012 * (y1 - y0);
+                let style = color.mix(0.8).stroke_width(1);
+                let lines = [
+                    vec![(a, y), (b, y)],
+                    vec![(a, y - cap), (a, y + cap)],
+                    vec![(b, y - cap), (b, y + cap)],
+                ];
+                chart
+                    .draw_series(lines.into_iter().map(|l| PathElement::new(l, style)))
+                    .map_err(|e| e.to_string())?;
+            }
+        }
         // A NaN or non-positive value on a log axis breaks a line into segments.
         let mut segments: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
         for (&x, &y) in s.x.iter().zip(&s.y) {
@@ -462,20 +551,46 @@ fn draw_panel<DB: DrawingBackend>(
         let mut first = true;
         for seg in segments.into_iter().filter(|s| !s.is_empty()) {
             let anno = match s.style {
-                Style::Line => chart.draw_series(LineSeries::new(seg, color.stroke_width(2))),
-                Style::Dashed => {
-                    chart.draw_series(DashedLineSeries::new(seg, 6, 4, color.stroke_width(2)))
+                Style::Line => {
+                    chart.draw_series(LineSeries::new(seg.clone(), color.stroke_width(2)))
                 }
-                Style::Points => {
-                    chart.draw_series(seg.into_iter().map(|p| Circle::new(p, 3, color.filled())))
-                }
+                Style::Dashed => chart.draw_series(DashedLineSeries::new(
+                    seg.clone(),
+                    6,
+                    4,
+                    color.stroke_width(2),
+                )),
+                Style::Points => chart.draw_series(seg.iter().map(|&p| {
+                    EmptyElement::at(p)
+                        + marker_shape(Some(s.marker.unwrap_or(Marker::Circle)), (0, 0), color)
+                })),
             }
             .map_err(|e| e.to_string())?;
             if first && !s.label.is_empty() {
                 legend = true;
+                let (style, marker) = (s.style, s.marker);
                 anno.label(s.label.as_str()).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+                    let line = if style == Style::Points {
+                        Vec::new()
+                    } else {
+                        vec![(0, 0), (18, 0)]
+                    };
+                    EmptyElement::at((x, y))
+                        + PathElement::new(line, color.stroke_width(2))
+                        + marker_shape(
+                            marker.or((style == Style::Points).then_some(Marker::Circle)),
+                            (9, 0),
+                            color,
+                        )
                 });
+            }
+            if let (Some(m), false) = (s.marker, s.style == Style::Points) {
+                chart
+                    .draw_series(
+                        seg.iter()
+                            .map(|&p| EmptyElement::at(p) + marker_shape(Some(m), (0, 0), color)),
+                    )
+                    .map_err(|e| e.to_string())?;
             }
             first = false;
         }
@@ -505,6 +620,44 @@ fn draw_panel<DB: DrawingBackend>(
             .map_err(|e| e.to_string())?;
     }
     Ok(())
+}
+
+/// The marker `m` (none: nothing) as a filled polygon at pixel offset `(x, y)` of its
+/// anchor point (one element type for every marker, so legends and series share it; the
+/// circle is a 12-gon of radius 4 px, the cross two bars 2 px wide).
+fn marker_shape(m: Option<Marker>, (x, y): (i32, i32), color: RGBColor) -> Polygon<(i32, i32)> {
+    let at = |v: &[(f64, f64)]| -> Vec<(i32, i32)> {
+        v.iter()
+            .map(|&(u, w)| (x + u.round() as i32, y + w.round() as i32))
+            .collect()
+    };
+    let pts = match m {
+        None => Vec::new(),
+        Some(Marker::Circle) => at(&(0..12)
+            .map(|k| {
+                let a = k as f64 * std::f64::consts::PI / 6.0;
+                (4.0 * a.cos(), 4.0 * a.sin())
+            })
+            .collect::<Vec<_>>()),
+        Some(Marker::Square) => at(&[(-4.0, -4.0), (4.0, -4.0), (4.0, 4.0), (-4.0, 4.0)]),
+        Some(Marker::Triangle) => at(&[(0.0, -5.0), (5.0, 4.0), (-5.0, 4.0)]),
+        Some(Marker::Diamond) => at(&[(0.0, -5.0), (5.0, 0.0), (0.0, 5.0), (-5.0, 0.0)]),
+        Some(Marker::Cross) => at(&[
+            (-5.0, -4.0),
+            (-4.0, -5.0),
+            (0.0, -1.0),
+            (4.0, -5.0),
+            (5.0, -4.0),
+            (1.0, 0.0),
+            (5.0, 4.0),
+            (4.0, 5.0),
+            (0.0, 1.0),
+            (-4.0, 5.0),
+            (-5.0, 4.0),
+            (-1.0, 0.0),
+        ]),
+    };
+    Polygon::new(pts, color.filled())
 }
 
 #[cfg(test)]

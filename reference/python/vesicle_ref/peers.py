@@ -478,11 +478,16 @@ def _error_row(peer: str, error: BaseException) -> dict:
     return {"peer": peer, "error": f"{peer}: {message}"}
 
 
-def _timed(solve_once, repeats: int):
-    """(last raw result, wall times) of ``repeats`` calls, timed with perf_counter."""
+def _timed(solve_once, repeats: int, budget: float | None = None):
+    """(last raw result, wall times) of ``repeats`` calls, timed with perf_counter; with a
+    ``budget`` (seconds), no further call starts once the timed calls have taken that long
+    (at least one call), so a slow configuration costs about ``budget``, not ``repeats``
+    times its run."""
     walls = []
     raw = None
     for _ in range(repeats):
+        if walls and budget is not None and sum(walls) >= budget:
+            break
         start = time.perf_counter()
         raw = solve_once()
         walls.append(time.perf_counter() - start)
@@ -495,14 +500,23 @@ def _timed(solve_once, repeats: int):
 
 
 def run_peer(
-    scene_json: str, peer: str, rtol: float, atol: float, t_eval: list[float], repeats: int
+    scene_json: str,
+    peer: str,
+    rtol: float,
+    atol: float,
+    t_eval: list[float],
+    repeats: int,
+    time_limit: float | None = None,
+    repeat_budget: float | None = None,
 ) -> dict:
     """Integrate a scene from t = 0 with one peer, sampled at ``t_eval``, and time it.
 
-    One warm-up call (checked: a failing peer is not timed), then ``repeats`` timed calls
-    of just the solve. Returns plain Python values::
+    One warm-up call (checked: a failing peer is not timed; one slower than ``time_limit``
+    seconds, if given, is a failure row saying so and is not repeated), then ``repeats``
+    timed calls of just the solve (fewer when they exceed ``repeat_budget`` seconds; the
+    count is returned as ``repeats``). Returns plain Python values::
 
-        {"peer", "t", "alpha", "theta", "wall_min", "wall_median" (seconds),
+        {"peer", "t", "alpha", "theta", "wall_min", "wall_median", "wall_max" (seconds),
          "compile_seconds" (one-time JIT cost of this peer's compiled pieces in this
          process, measured when first built; None for SciPy),
          "stats": {"nfev", "njev", "steps", "rejected"} (None where the library does not
@@ -510,7 +524,8 @@ def run_peer(
 
     ``theta`` is unwrapped; for the rigid and Jeffery models ``alpha`` repeats alpha_0.
     A peer that fails (exception, failed status, non-finite samples, alpha leaving
-    (0, alpha_max)) or is not installed returns ``{"peer", "error": message}`` and no
+    (0, alpha_max)) or is not installed returns ``{"peer", "error": message}`` (plus
+    ``"timed_out": True`` for the time limit) and no
     arrays. Raises ValueError only for a bad scene or argument.
     """
     peer = _check_peer(peer)
@@ -520,8 +535,19 @@ def run_peer(
     repeats = _check_repeats(repeats)
     try:
         prepared = _prepare(peer, model, y0, rtol, atol, ts)
+        start = time.perf_counter()
         prepared.finish(prepared.solve_once())  # warm-up, and fail before timing
-        raw, walls = _timed(prepared.solve_once, repeats)
+        warm = time.perf_counter() - start
+        if time_limit is not None and warm > time_limit:
+            row = _error_row(
+                peer,
+                TimeoutError(
+                    f"exceeded the per-configuration time limit of {time_limit:g} s "
+                    f"(the warm-up run took {warm:.2f} s); not repeated"
+                ),
+            )
+            return {**row, "timed_out": True}
+        raw, walls = _timed(prepared.solve_once, repeats, repeat_budget)
         ys = prepared.finish(raw)
         stats = prepared.stats(raw)
     except Exception as error:  # noqa: BLE001  (a peer's failure is a row, never a raise)
@@ -537,6 +563,8 @@ def run_peer(
         "theta": theta,
         "wall_min": min(walls),
         "wall_median": statistics.median(walls),
+        "wall_max": max(walls),
+        "repeats": len(walls),
         "compile_seconds": prepared.compile_seconds,
         "stats": stats,
         "error": None,

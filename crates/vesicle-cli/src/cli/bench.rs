@@ -5,7 +5,8 @@
 use super::Failure;
 use std::path::PathBuf;
 use vesicle_harness::bench::{self, Row};
-use vesicle_ks::integrate::{Explicit, Ladder, Method, Pair};
+use vesicle_ks::integrate::diffsol::Scheme;
+use vesicle_ks::integrate::{Explicit, Kind, Ladder, Method, Pair};
 use vesicle_ks::scene::{Scene, SceneFile};
 
 /// Options of the work-precision run.
@@ -40,11 +41,28 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
         Ladder::BENCH
     };
     let rtols = ladder.rtols;
-    let budget = if opts.quick { 0.05 } else { 0.3 };
-    let repeats = if opts.quick { 2 } else { 3 };
+    // Per-configuration limits, the same code path in both modes. The full run has 4
+    // scenes x 11 peers x 11 tolerances: 5 repeats of SciPy's and SUNDIALS' slowest
+    // configurations (up to ~15 s each) would not fit the ~40 min it may take, so each
+    // configuration's repeats stop after `repeats_s`.
+    let budget = if opts.quick {
+        bench::Budget {
+            limit_s: 10.0,
+            repeats_s: 1.0,
+        }
+    } else {
+        bench::Budget {
+            limit_s: 30.0,
+            repeats_s: 2.0,
+        }
+    };
+    let repeats = bench::MIN_REPEATS;
+    let limit = budget.limit_s;
+    let load_before = bench::load_average();
     let mut rows: Vec<Row> = Vec::new();
     let mut names = Vec::new();
     let mut overhead = Vec::new();
+    let mut costs: Vec<(String, f64)> = Vec::new();
     let files = scene_files(opts.quick)?;
     let ours = bench::our_methods(&ladder);
     let peer_names = peers::peer_names().map_err(ref_err)?;
@@ -60,14 +78,27 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
             .unwrap_or("scene")
             .to_string();
         let scene = Scene::new(spec.clone())?;
+        // The error is measured at the samples and the stroboscopic points t = n/f.
+        let scene = scene.with_times(bench::error_times(&scene))?;
         let reference = peers::reference(&spec, &name, scene.times()).map_err(ref_err)?;
         for m in &ours {
             rows.push(bench::our_row(&scene, &name, &reference, m, budget));
             pb.inc(1);
         }
         for peer in &peer_names {
+            // Tolerances go loosest first, so once one exceeded the limit every tighter one
+            // would too: those are rows saying so, not runs (the limit is checked after the
+            // warm-up, which cannot be interrupted).
+            let mut over: Option<f64> = None;
             for &r in rtols {
-                rows.push(peers::peer_row(&spec, &name, peer, r, &reference, repeats));
+                let row = match over {
+                    Some(looser) => bench::skipped_row(&name, peer, r, looser, budget),
+                    None => peers::peer_row(&spec, &name, peer, r, &reference, repeats, budget),
+                };
+                if over.is_none() && row.timed_out {
+                    over = Some(r);
+                }
+                rows.push(row);
                 pb.inc(1);
             }
         }
@@ -76,10 +107,14 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
             .run_with(&Method::Explicit(Explicit::new(Pair::Dop853, 1e-9, 1e-11)))
             .map_err(|e| Failure::io(e.to_string()))?;
         let cost = bench::rhs_cost(&scene, &traj);
+        costs.push((name.clone(), cost));
         for r in rows.iter().filter(|r| {
             r.scene == name
                 && r.library == "vesicle-ks"
-                && (r.solver == "rk4" || Pair::from_name(&r.solver).is_some())
+                && (r.solver == "rk4"
+                    || Pair::from_name(&r.solver).is_some()
+                    // diffsol's explicit pair too (issue 14, item 5: its cost per step)
+                    || Scheme::from_name(&r.solver).is_some_and(|s| s.info().kind == Kind::Explicit))
         }) {
             if let (Some(w), Some(n)) = (r.wall_min, r.rhs_evals) {
                 overhead.push(serde_json::json!({"scene": name, "solver": r.solver, "rtol": r.rtol, "dt": r.dt, "wall_over_rhs_cost": w / (n as f64 * cost), "rhs_ns": cost * 1e9}));
@@ -125,15 +160,18 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
         }
     }
 
+    let load_after = bench::load_average();
     let versions = peers::versions().map_err(ref_err)?;
     let machine = machine();
     let doc = serde_json::json!({
         "schema_version": super::SCHEMA_VERSION,
         "quick": opts.quick,
         "machine": machine,
+        "load_average_before": load_before,
+        "load_average_after": load_after,
         "versions": versions,
-        "error_measure": "max over 200 evenly spaced times of |alpha - ref| and |theta - ref|; reference SciPy DOP853 rtol 1e-13 checked against diffrax Dopri8 rtol 1e-13",
-        "timing": "minimum (and median) wall time of repeated runs after one warm-up; JIT compile time separate",
+        "error_measure": "max over the 200 evenly spaced samples and the stroboscopic points t = n/f of |alpha - ref| and |theta - ref|; reference SciPy DOP853 rtol 1e-13 checked against diffrax Dopri8 rtol 1e-13",
+        "timing": "at least 5 timed runs after one warm-up: minimum, median, maximum; ratios of medians, a tie when the min-max bands overlap; JIT compile time separate",
         "rows": rows,
         "overhead": overhead,
         "batch": batch,
@@ -149,9 +187,12 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
         &opts.out.join(format!("{stem}.json")),
         (serde_json::to_string_pretty(&doc).expect("json") + "\n").as_bytes(),
     )?;
-    let mut md = format!("# Work-precision benchmark{}\n\nMachine: {}\n\nError: max over 200 evenly spaced times of |alpha - ref|, |theta - ref| (reference: SciPy DOP853 at rtol 1e-13, checked against diffrax Dopri8). Time: minimum wall time of repeats after a warm-up; `time / ours` > 1 means ours is faster.\n", if opts.quick { " (quick)" } else { "" }, machine["description"].as_str().unwrap_or("?"));
+    let mut md = format!("# Work-precision benchmark{}\n\nMachine: {}\n\nLoad average (1, 5, 15 min) before the run: {load_before}; after: {load_after}.\n\nError: max of |alpha - ref|, |theta - ref| over the 200 evenly spaced samples and the stroboscopic points t = n/f (reference: SciPy DOP853 at rtol 1e-13, checked against diffrax Dopri8). Time: median of {min} timed runs after a warm-up, with the min-max band (ours: {min} to 25 runs within {rep} s); a peer's repeats stop once they have taken {rep} s, so its slowest configurations have fewer than {min} (the repeats column says how many; this cap keeps the full run within ~40 min). `time / ours` > 1 means ours is faster, and a ratio is a tie when the two bands overlap. A configuration whose warm-up run exceeds {limit} s is a row saying so (not repeated), and the run goes on.\n", if opts.quick { " (quick)" } else { "" }, machine["description"].as_str().unwrap_or("?"), min = bench::MIN_REPEATS, rep = budget.repeats_s);
     md += &bench::summary(&rows, &names);
-    md += "\n## Overhead of our explicit methods (wall time / (RHS evaluations x one RHS))\n\n| scene | solver | setting | ratio | ns per RHS |\n|---|---|---|---|---|\n";
+    for (scene, cost) in costs.iter().filter(|(n, _)| n == "tt") {
+        md += &bench::time_budget(&rows, scene, 1e-9, *cost);
+    }
+    md += "\n## Overhead of our explicit methods and diffsol's tsit45 (minimum wall time / (RHS evaluations x one RHS))\n\n| scene | solver | setting | ratio | ns per RHS |\n|---|---|---|---|---|\n";
     for o in &overhead {
         md += &format!(
             "| {} | {} | {} | {:.2} | {:.1} |\n",
@@ -174,6 +215,9 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
     let mut fig = bench::plot(&rows, &names);
     // The figure writes NAME.json with its plot data: keep it apart from the results JSON.
     fig.name = format!("{stem}-plot");
+    super::figures::write_figure(&fig, &opts.out)?;
+    let mut fig = bench::plot_solvers(&rows, &names);
+    fig.name = format!("{stem}-solvers");
     super::figures::write_figure(&fig, &opts.out)?;
     // Quick mode checks that the ratios were computed for every library that ran.
     if opts.quick && !md.contains("| vesicle-ks |") {

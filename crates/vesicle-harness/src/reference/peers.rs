@@ -4,7 +4,7 @@
 //! not installed, comes back as a row that says so.
 
 use super::{check_environment, describe, import, solve, to_json, ReferenceError};
-use crate::bench::{errors, Reference, Row};
+use crate::bench::{errors, Budget, Reference, Row};
 use pyo3::prelude::*;
 use vesicle_ks::scene::SceneFile;
 
@@ -85,7 +85,9 @@ pub fn reference(
     })
 }
 
-/// One peer at one tolerance on one scene.
+/// One peer at one tolerance on one scene: `repeats` timed runs after a warm-up, fewer
+/// where they exceed `budget.repeats_s`; a warm-up slower than `budget.limit_s` is a
+/// failure row.
 pub fn peer_row(
     scene: &SceneFile,
     name: &str,
@@ -93,6 +95,7 @@ pub fn peer_row(
     rtol: f64,
     reference: &Reference,
     repeats: usize,
+    budget: Budget,
 ) -> Row {
     let (library, solver) = peer.split_once('-').unwrap_or((peer, peer));
     let mut row = Row {
@@ -112,12 +115,15 @@ pub fn peer_row(
             rtol * 1e-2,
             t_eval,
             repeats,
+            budget.limit_s,
+            budget.repeats_s,
         ))
     });
     match res {
         Err(e) => row.failure = Some(e),
         Ok(v) if !v["error"].is_null() => {
-            row.failure = Some(v["error"].as_str().unwrap_or("failed").to_string())
+            row.failure = Some(v["error"].as_str().unwrap_or("failed").to_string());
+            row.timed_out = v["timed_out"].as_bool().unwrap_or(false);
         }
         Ok(v) => {
             let arr = |k: &str| -> Vec<f64> {
@@ -141,6 +147,8 @@ pub fn peer_row(
             row.error_final = Some(ef);
             row.wall_min = v["wall_min"].as_f64();
             row.wall_median = v["wall_median"].as_f64();
+            row.wall_max = v["wall_max"].as_f64();
+            row.repeats = v["repeats"].as_u64().map(|n| n as usize);
             row.compile_seconds = v["compile_seconds"].as_f64();
             row.steps = v["stats"]["steps"].as_u64();
             row.rejected = v["stats"]["rejected"].as_u64();
