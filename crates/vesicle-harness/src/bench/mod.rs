@@ -828,11 +828,13 @@ mod tests {
 
     #[test]
     fn error_times_add_the_stroboscopic_points() {
-        // TT: 200 samples on (0, 100] every 0.5; f = 0.1 puts t = n/f = 10, ..., 100 on
-        // samples already there: nothing added.
-        assert_eq!(error_times(&tt(0.1)), tt(0.1).times());
-        // f = 0.3: t = n/0.3 for n = 1..30 (n = 30 is t = 100, a sample; 10/0.3, 20/0.3
-        // are off the 0.5 grid like every other), so 29 points are added.
+        // TT: 200 samples t_k = 100 k / 199, k = 0..199. f = 0.1: t = n/f = 10 n, n = 1..10;
+        // 10 n = 100 k / 199 needs 199 | 10 n, so only n = 10 (t = 100) is a sample: 9 added.
+        let t = error_times(&tt(0.1));
+        assert_eq!(t.len(), 200 + 9);
+        assert!(t.contains(&10.0) && t.contains(&90.0));
+        // f = 0.3: t = n / 0.3, n = 1..30, a sample only where 199 n / 30 is an integer
+        // (n = 30, t = 100): 29 added.
         let t = error_times(&tt(0.3));
         assert_eq!(t.len(), 200 + 29);
         assert!(t.windows(2).all(|w| w[0] < w[1]));
