@@ -52,6 +52,7 @@ use super::fixed_points::{apply_map, MapKind};
 use super::strobe::{eigenvalues, StroboscopicMap};
 use crate::integrate::Integrator;
 use crate::model::VectorField;
+use nalgebra::{Matrix3, Vector3};
 use serde::Serialize;
 use std::f64::consts::PI;
 
@@ -500,31 +501,14 @@ fn normalised(a: X) -> X {
     [a[0] / n, a[1] / n, a[2] / n]
 }
 
-/// Solves the 3x3 system `a x = b` by Gaussian elimination with partial pivoting; `None`
-/// when singular.
-fn solve3(mut a: [[f64; 3]; 3], mut b: X) -> Option<X> {
-    for col in 0..3 {
-        let piv = (col..3).max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))?;
-        if a[piv][col] == 0.0 || !a[piv][col].is_finite() {
-            return None;
-        }
-        a.swap(col, piv);
-        b.swap(col, piv);
-        for r in col + 1..3 {
-            let m = a[r][col] / a[col][col];
-            let pivot_row = a[col];
-            for (c, v) in a[r].iter_mut().enumerate().skip(col) {
-                *v -= m * pivot_row[c];
-            }
-            b[r] -= m * b[col];
-        }
-    }
-    let mut x = [0.0; 3];
-    for r in (0..3).rev() {
-        let s: f64 = (r + 1..3).map(|c| a[r][c] * x[c]).sum();
-        x[r] = (b[r] - s) / a[r][r];
-    }
-    x.iter().all(|v| v.is_finite()).then_some(x)
+/// Solves the 3x3 bordered system `a x = b` (nalgebra's LU with partial pivoting); `None`
+/// when it is singular or the solution is not finite.
+fn solve3(a: [[f64; 3]; 3], b: X) -> Option<X> {
+    let m = Matrix3::from_fn(|r, c| a[r][c]);
+    let x = m.lu().solve(&Vector3::from(b))?;
+    x.iter()
+        .all(|v| v.is_finite())
+        .then_some([x[0], x[1], x[2]])
 }
 
 /// `F`, `[F_y | F_p]` and the stability matrix at `x`.

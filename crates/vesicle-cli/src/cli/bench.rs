@@ -156,7 +156,7 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
                     .fold(0.0, f64::max);
                 batch.push(serde_json::json!({"solver": peer, "wall_min": w, "compile_seconds": c, "ratio_to_ours_2_threads": w / t2, "max_final_theta_difference_to_ours": dev}));
             }
-            Err(e) => batch.push(serde_json::json!({"solver": peer, "failure": e})),
+            Err(e) => batch.push(serde_json::json!({"solver": peer, "failure": e.to_string()})),
         }
     }
 

@@ -723,8 +723,10 @@ pub fn batch(
         })
     };
     let (timing, res) = time_repeated(1.0, 5, f64::INFINITY, run);
-    let timing = timing.map_err(|_| "no timing".to_string())?;
-    Ok((timing.min, res?))
+    // No time limit (infinite), so the warm-up is never refused; were it, its time would be
+    // the one measurement.
+    let min = timing.map_or_else(|warm| warm, |t| t.min);
+    Ok((min, res?))
 }
 
 #[cfg(test)]

@@ -165,7 +165,15 @@ pub fn peer_batch(
     rtol: f64,
     thetas: &[f64],
     t_end: f64,
-) -> Result<(f64, Option<f64>, Vec<f64>), String> {
+) -> Result<(f64, Option<f64>, Vec<f64>), ReferenceError> {
+    check_environment()?;
+    let fail = |message: String| ReferenceError::Python {
+        script: SCRIPT.into(),
+        scene: "batch".into(),
+        library: peer.into(),
+        solver: format!("rtol {rtol:e}"),
+        message,
+    };
     let scene_json = serde_json::to_string(scene).expect("scenes serialise");
     let v = call("run_peer_batch", |_, f| {
         f.call1((
@@ -177,17 +185,17 @@ pub fn peer_batch(
             vec![0.0, t_end],
             3,
         ))
-    })?;
+    })
+    .map_err(fail)?;
     if !v["error"].is_null() {
-        return Err(v["error"].as_str().unwrap_or("failed").to_string());
+        return Err(fail(v["error"].as_str().unwrap_or("failed").to_string()));
     }
     let th: Vec<f64> = v["theta_final"]
         .as_array()
         .map(|a| a.iter().filter_map(|x| x.as_f64()).collect())
         .unwrap_or_default();
-    Ok((
-        v["wall_min"].as_f64().unwrap_or(f64::NAN),
-        v["compile_seconds"].as_f64(),
-        th,
-    ))
+    let wall = v["wall_min"]
+        .as_f64()
+        .ok_or_else(|| fail("the result has no wall_min".into()))?;
+    Ok((wall, v["compile_seconds"].as_f64(), th))
 }
