@@ -383,14 +383,15 @@ const CHART_FRAME: (f64, f64) = (2.0 * 12.0 + 62.0, 2.0 * 12.0 + 42.0 + 26.0);
 /// about 7.5 px a character plus the 18 px sample and margins, 20 px a row) plus a 6 px
 /// clearance, holds no sample of any series (points as drawn, lines sampled along every
 /// segment at 1/200 of the axes). With no free corner the y range is raised until the top
-/// band the box needs is empty, and the legend goes upper right. Returns the corner and the
-/// (possibly raised) top of the y range, in the axis' (transformed) coordinates.
+/// band the box needs is empty, and the legend goes upper right; where that would leave the
+/// data less than [`MIN_DATA_SHARE`] of the height (a legend of many entries), the legend goes
+/// into a column right of the plotting area instead.
 fn legend_corner(
     panel: &Panel,
     (x0, x1): (f64, f64),
     (y0, y1): (f64, f64),
     (w, h): (f64, f64),
-) -> (SeriesLabelPosition, f64) {
+) -> LegendPlace {
     let labels: Vec<usize> = panel
         .series
         .iter()
@@ -398,12 +399,13 @@ fn legend_corner(
         .map(|s| s.label.chars().count())
         .collect();
     if labels.is_empty() {
-        return (SeriesLabelPosition::UpperRight, y1);
+        return LegendPlace::Corner(SeriesLabelPosition::UpperRight, y1);
     }
     let (pw, ph) = ((w - CHART_FRAME.0).max(50.0), (h - CHART_FRAME.1).max(50.0));
     let max_chars = *labels.iter().max().expect("non-empty") as f64;
     let clear = 6.0;
-    let bw = ((40.0 + 7.5 * max_chars + 2.0 * clear) / pw).min(1.0);
+    let box_px = 40.0 + 7.5 * max_chars + 2.0 * clear;
+    let bw = (box_px / pw).min(1.0);
     let bh = ((10.0 + 20.0 * labels.len() as f64 + 2.0 * clear) / ph).min(1.0);
     // Every sample in normalised plot coordinates ([0, 1] on both axes).
     let (lx, ly) = (panel.log_x, panel.log_y);
@@ -457,7 +459,7 @@ fn legend_corner(
         (true, false, SeriesLabelPosition::LowerLeft),
     ] {
         if free(left, top, &pts) {
-            return (corner, y1);
+            return LegendPlace::Corner(corner, y1);
         }
     }
     // Raise the top so that the data (below normalised 1) end under the band 1 - bh.
@@ -468,7 +470,34 @@ fn legend_corner(
         .fold(0.0f64, f64::max)
         .min(1.0);
     let scale = top / (1.0 - bh).max(0.2);
-    (SeriesLabelPosition::UpperRight, y0 + sy * scale.max(1.0))
+    let raised = y0 + sy * scale.max(1.0);
+    if scale > 1.0 / MIN_DATA_SHARE {
+        return LegendPlace::Outside {
+            width: (box_px + 8.0).ceil() as u32,
+            raised,
+        };
+    }
+    LegendPlace::Corner(SeriesLabelPosition::UpperRight, raised)
+}
+
+/// The least share of a panel's height the data keep when the y range is raised to make room
+/// for the legend; below it the legend goes beside the plotting area ([`legend_corner`]).
+const MIN_DATA_SHARE: f64 = 2.0 / 3.0;
+
+/// Where a panel's legend goes ([`legend_corner`]).
+#[derive(Debug, Clone)]
+enum LegendPlace {
+    /// In a corner of the plotting area, with the (possibly raised) top of the y range in the
+    /// axis' (transformed) coordinates.
+    Corner(SeriesLabelPosition, f64),
+    /// In a column `width` pixels wide right of the plotting area; in a panel too narrow for
+    /// the column, upper right with the top of the y range raised to `raised`.
+    Outside {
+        /// The column's width in pixels.
+        width: u32,
+        /// The raised top of the y range, in the axis' (transformed) coordinates.
+        raised: f64,
+    },
 }
 
 fn draw_panel<DB: DrawingBackend>(
@@ -482,8 +511,22 @@ fn draw_panel<DB: DrawingBackend>(
     });
     let (y0, y1) = range(panel, panel.y_range, panel.log_y, |s| s.y.clone());
     let (w, h) = area.dim_in_pixel();
-    let (corner, y1) = legend_corner(panel, (x0, x1), (y0, y1), (w as f64, h as f64));
-    let mut chart = ChartBuilder::on(area)
+    let place = legend_corner(panel, (x0, x1), (y0, y1), (w as f64, h as f64));
+    let (corner, y1, side_width) = match place {
+        LegendPlace::Corner(c, top) => (c, top, None),
+        LegendPlace::Outside { width, .. } if width + 100 < w => {
+            (SeriesLabelPosition::UpperRight, y1, Some(width))
+        }
+        LegendPlace::Outside { raised, .. } => (SeriesLabelPosition::UpperRight, raised, None),
+    };
+    let (area, side) = match side_width {
+        Some(width) => {
+            let (a, b) = area.split_horizontally(w - width);
+            (a, Some(b))
+        }
+        None => (area.clone(), None),
+    };
+    let mut chart = ChartBuilder::on(&area)
         .caption(&panel.title, ("sans-serif", 18))
         .margin(12)
         .x_label_area_size(42)
@@ -609,15 +652,61 @@ fn draw_panel<DB: DrawingBackend>(
                 .map_err(|e| e.to_string())?;
         }
     }
-    if legend {
-        chart
+    match (legend, side) {
+        (true, Some(side)) => draw_side_legend(panel, &side)?,
+        (true, None) => chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK.mix(0.3))
             .label_font(("sans-serif", 13))
             .position(corner)
             .draw()
+            .map_err(|e| e.to_string())?,
+        (false, _) => {}
+    }
+    Ok(())
+}
+
+/// The legend as a column of its own right of the plotting area (where no corner is free, see
+/// [`legend_corner`]): one row of 20 px per labelled series with data, its line sample and
+/// marker as in the plot, from the top of the plotting area down.
+fn draw_side_legend<DB: DrawingBackend>(
+    panel: &Panel,
+    side: &DrawingArea<DB, Shift>,
+) -> Result<(), String> {
+    let (lx, ly) = (panel.log_x, panel.log_y);
+    let style = TextStyle::from(("sans-serif", 13).into_font()).color(&BLACK);
+    // The caption (about 26 px) and the margin (12 px) are above the plotting area.
+    let mut y = 12 + 26 + 10;
+    for (i, s) in panel.series.iter().enumerate() {
+        let drawn =
+            s.x.iter()
+                .zip(&s.y)
+                .any(|(&x, &v)| transform(x, lx).is_some() && transform(v, ly).is_some());
+        if s.label.is_empty() || !drawn {
+            continue;
+        }
+        let color = match s.rgb {
+            Some((r, g, b)) => RGBColor(r, g, b),
+            None => PALETTE[s.color.unwrap_or(i) % PALETTE.len()],
+        };
+        let line = if s.style == Style::Points {
+            Vec::new()
+        } else {
+            vec![(0, 0), (18, 0)]
+        };
+        let marker = s
+            .marker
+            .or((s.style == Style::Points).then_some(Marker::Circle));
+        side.draw(
+            &(EmptyElement::at((6, y))
+                + PathElement::new(line, color.stroke_width(2))
+                + marker_shape(marker, (9, 0), color)),
+        )
+        .map_err(|e| e.to_string())?;
+        side.draw(&Text::new(s.label.as_str(), (30, y - 7), style.clone()))
             .map_err(|e| e.to_string())?;
+        y += 20;
     }
     Ok(())
 }
@@ -669,7 +758,10 @@ mod tests {
         // A rising line fills the upper right and lower left: the legend goes upper left.
         let x: Vec<f64> = (0..=100).map(|i| i as f64 / 100.0).collect();
         let p = Panel::new("p", "x", "y").with(Series::line("rising", x.clone(), x.clone()));
-        let (c, top) = legend_corner(&p, (0.0, 1.0), (0.0, 1.0), (520.0, 400.0));
+        let LegendPlace::Corner(c, top) = legend_corner(&p, (0.0, 1.0), (0.0, 1.0), (520.0, 400.0))
+        else {
+            panic!("a free corner exists");
+        };
         assert!(matches!(c, SeriesLabelPosition::UpperLeft));
         assert_eq!(top, 1.0);
         // Points on a dense grid leave no corner free: the top is raised so that the data end
@@ -678,11 +770,25 @@ mod tests {
         let (gx, gy): (Vec<f64>, Vec<f64>) = (0..=20)
             .flat_map(|i| (0..=20).map(move |j| (i as f64 / 20.0, j as f64 / 20.0)))
             .unzip();
-        let p = Panel::new("p", "x", "y").with(Series::points("grid", gx, gy));
-        let (c, top) = legend_corner(&p, (0.0, 1.0), (0.0, 1.0), (520.0, 400.0));
+        let p = Panel::new("p", "x", "y").with(Series::points("grid", gx.clone(), gy.clone()));
+        let LegendPlace::Corner(c, top) = legend_corner(&p, (0.0, 1.0), (0.0, 1.0), (520.0, 400.0))
+        else {
+            panic!("one entry fits above the data");
+        };
         assert!(matches!(c, SeriesLabelPosition::UpperRight));
         let band = 42.0 / 308.0;
         assert!((top - 1.0 / (1.0 - band)).abs() < 1e-12, "top {top}");
+        // Eight entries need (10 + 160 + 12) / 308 = 59 % of the height: raising the top would
+        // leave the data 41 % (< 2/3), so the legend goes beside the plot, as wide as its box
+        // (40 + 7.5 x 5 characters + 12) plus 8 px.
+        let p = (0..8).fold(Panel::new("p", "x", "y"), |p, k| {
+            p.with(Series::points(format!("grid{k}"), gx.clone(), gy.clone()))
+        });
+        let place = legend_corner(&p, (0.0, 1.0), (0.0, 1.0), (520.0, 400.0));
+        assert!(
+            matches!(place, LegendPlace::Outside { width: 98, .. }),
+            "{place:?}"
+        );
     }
 
     #[test]
