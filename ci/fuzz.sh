@@ -8,10 +8,12 @@
 # safe Rust does not need it to find panics, hangs and NaNs). New inputs the fuzzer finds go
 # to fuzz/target/corpus, never into the committed seeds; a crash is written to
 # fuzz/artifacts/TARGET and fails the step.
-# Status (2026-12-17): committed but not yet called by .ci/run. Its instrumented build of the
-# dependency stack did not finish on the loaded 2-core machine of the session that wrote it, so
-# neither the build time nor a clean 60 s run has been observed; run it once on an idle machine
-# (FUZZ_SECONDS=60 bash ci/fuzz.sh), time it, then add it to .ci/run.
+# .ci/run calls it last. Measured 2026-12-17 on this 2-core machine kind, niced beside a test
+# run (load average 3-5): the instrumented build took 1147 s, and 60 s per target ran 305,327
+# scene inputs (5,005/s) and 1,243 argument vectors (20/s: each builds the clap command of
+# every subcommand at opt-level 0), no crash. fuzz/Cargo.lock is the workspace's lock plus
+# libfuzzer-sys (copy ../Cargo.lock here and run `cargo update --workspace` when it changes),
+# so the fuzzed code is built from the versions the tests use.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../fuzz"
 seconds="${FUZZ_SECONDS:-60}"
