@@ -256,7 +256,11 @@ fn fill(row: &mut Row, reference: &Reference, traj: &Trajectory, timing: Timing)
 }
 
 /// Cost of one RHS evaluation of a scene's model in seconds, measured on the states of a
-/// trajectory (so branches and magnitudes are realistic), best of 5 passes.
+/// trajectory (so branches and magnitudes are realistic): the fastest of many short passes
+/// over those states. A pass lasts tens of microseconds, as one of our timed runs lasts
+/// below a millisecond, so on a loaded machine a pass that the scheduler interrupted is
+/// discarded like a slow run is; one long timing would include every interruption, inflate
+/// the cost and make `wall / limit` read below 1.
 pub fn rhs_cost(scene: &Scene, traj: &Trajectory) -> f64 {
     vesicle_ks::with_model!(scene, |model, _y0| {
         let ti = theta_index(model);
@@ -265,12 +269,13 @@ pub fn rhs_cost(scene: &Scene, traj: &Trajectory) -> f64 {
             .iter()
             .map(|(t, a, th)| (t, initial_state(ti, a, th)))
             .collect();
-        let reps = 200_000 / states.len().max(1) + 1;
+        // About 200 evaluations a pass, 2000 passes: 4e5 evaluations, ~0.1 s in all.
+        let per_pass = 200 / states.len().max(1) + 1;
         let mut best = f64::INFINITY;
-        for _ in 0..5 {
+        for _ in 0..2000 {
             let start = Instant::now();
             let mut acc = 0.0;
-            for _ in 0..reps {
+            for _ in 0..per_pass {
                 for (t, y) in &states {
                     acc += std::hint::black_box(
                         model.rhs(std::hint::black_box(*t), std::hint::black_box(y)),
@@ -278,7 +283,7 @@ pub fn rhs_cost(scene: &Scene, traj: &Trajectory) -> f64 {
                 }
             }
             std::hint::black_box(acc);
-            best = best.min(start.elapsed().as_secs_f64() / (reps * states.len()) as f64);
+            best = best.min(start.elapsed().as_secs_f64() / (per_pass * states.len()) as f64);
         }
         best
     })
