@@ -384,8 +384,9 @@ const CHART_FRAME: (f64, f64) = (2.0 * 12.0 + 62.0, 2.0 * 12.0 + 42.0 + 26.0);
 /// clearance, holds no sample of any series (points as drawn, lines sampled along every
 /// segment at 1/200 of the axes). With no free corner the y range is raised until the top
 /// band the box needs is empty, and the legend goes upper right; where that would leave the
-/// data less than [`MIN_DATA_SHARE`] of the height (a legend of many entries), the legend goes
-/// into a column right of the plotting area instead.
+/// data less than [`MIN_DATA_SHARE`] of the height (a legend of many entries) and a column
+/// right of the plotting area would leave them a larger share of the width, the legend goes
+/// into that column instead.
 fn legend_corner(
     panel: &Panel,
     (x0, x1): (f64, f64),
@@ -470,14 +471,14 @@ fn legend_corner(
         .fold(0.0f64, f64::max)
         .min(1.0);
     let scale = top / (1.0 - bh).max(0.2);
-    let raised = y0 + sy * scale.max(1.0);
-    if scale > 1.0 / MIN_DATA_SHARE {
+    let (height_kept, width) = (1.0 / scale.max(1.0), box_px + 8.0);
+    let width_kept = 1.0 - width / pw;
+    if height_kept < MIN_DATA_SHARE && width_kept > height_kept {
         return LegendPlace::Outside {
-            width: (box_px + 8.0).ceil() as u32,
-            raised,
+            width: width.ceil() as u32,
         };
     }
-    LegendPlace::Corner(SeriesLabelPosition::UpperRight, raised)
+    LegendPlace::Corner(SeriesLabelPosition::UpperRight, y0 + sy * scale.max(1.0))
 }
 
 /// The least share of a panel's height the data keep when the y range is raised to make room
@@ -490,13 +491,10 @@ enum LegendPlace {
     /// In a corner of the plotting area, with the (possibly raised) top of the y range in the
     /// axis' (transformed) coordinates.
     Corner(SeriesLabelPosition, f64),
-    /// In a column `width` pixels wide right of the plotting area; in a panel too narrow for
-    /// the column, upper right with the top of the y range raised to `raised`.
+    /// In a column `width` pixels wide right of the plotting area.
     Outside {
         /// The column's width in pixels.
         width: u32,
-        /// The raised top of the y range, in the axis' (transformed) coordinates.
-        raised: f64,
     },
 }
 
@@ -514,14 +512,11 @@ fn draw_panel<DB: DrawingBackend>(
     let place = legend_corner(panel, (x0, x1), (y0, y1), (w as f64, h as f64));
     let (corner, y1, side_width) = match place {
         LegendPlace::Corner(c, top) => (c, top, None),
-        LegendPlace::Outside { width, .. } if width + 100 < w => {
-            (SeriesLabelPosition::UpperRight, y1, Some(width))
-        }
-        LegendPlace::Outside { raised, .. } => (SeriesLabelPosition::UpperRight, raised, None),
+        LegendPlace::Outside { width } => (SeriesLabelPosition::UpperRight, y1, Some(width)),
     };
     let (area, side) = match side_width {
         Some(width) => {
-            let (a, b) = area.split_horizontally(w - width);
+            let (a, b) = area.split_horizontally(w.saturating_sub(width));
             (a, Some(b))
         }
         None => (area.clone(), None),
@@ -786,9 +781,24 @@ mod tests {
         });
         let place = legend_corner(&p, (0.0, 1.0), (0.0, 1.0), (520.0, 400.0));
         assert!(
-            matches!(place, LegendPlace::Outside { width: 98, .. }),
+            matches!(place, LegendPlace::Outside { width: 98 }),
             "{place:?}"
         );
+        // With 41-character labels the column (40 + 7.5 x 41 + 12 + 8 = 368 px) would leave the
+        // data 15 % of the (520 - 86) px plotting width, less than the 41 % of the height that
+        // raising keeps:
+        // the legend stays upper right and the top is raised.
+        let long = "x".repeat(40);
+        let p = (0..8).fold(Panel::new("p", "x", "y"), |p, k| {
+            p.with(Series::points(format!("{long}{k}"), gx.clone(), gy.clone()))
+        });
+        let place = legend_corner(&p, (0.0, 1.0), (0.0, 1.0), (520.0, 400.0));
+        let LegendPlace::Corner(c, top) = place else {
+            panic!("the column is too wide: {place:?}");
+        };
+        assert!(matches!(c, SeriesLabelPosition::UpperRight));
+        let band = 182.0 / 308.0;
+        assert!((top - 1.0 / (1.0 - band)).abs() < 1e-12, "top {top}");
     }
 
     #[test]
