@@ -8,10 +8,10 @@
 # safe Rust does not need it to find panics, hangs and NaNs). New inputs the fuzzer finds go
 # to fuzz/target/corpus, never into the committed seeds; a crash is written to
 # fuzz/artifacts/TARGET and fails the step.
-# .ci/run calls it last. Measured 2026-12-17 on this 2-core machine kind, niced beside a test
-# run (load average 3-5): the instrumented build took 1147 s, and 60 s per target ran 305,327
-# scene inputs (5,005/s) and 1,243 argument vectors (20/s: each builds the clap command of
-# every subcommand at opt-level 0), no crash. fuzz/Cargo.lock is the workspace's lock plus
+# .ci/run calls it last. Measured 2026-12-17 on this 2-core machine kind: the instrumented build
+# took 262 s in a fresh clone's .ci/run (1147 s niced beside a test run at load average 3-5),
+# and 60 s per target ran 305,327 scene inputs (5,005/s) and 1,243 argument vectors (20/s: each
+# builds the clap command of every subcommand at opt-level 0), no crash. fuzz/Cargo.lock is the workspace's lock plus
 # libfuzzer-sys (copy ../Cargo.lock here and run `cargo update --workspace` when it changes),
 # so the fuzzed code is built from the versions the tests use.
 set -euo pipefail
