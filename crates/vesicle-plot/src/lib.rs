@@ -550,7 +550,8 @@ fn draw_panel<DB: DrawingBackend>(
         .light_line_style(WHITE.mix(0.0))
         .draw()
         .map_err(|e| e.to_string())?;
-    let mut legend = false;
+    // The legend's rows, in series order: the labelled series that drew anything.
+    let mut entries: Vec<LegendEntry> = Vec::new();
     for (i, s) in panel.series.iter().enumerate() {
         let color = match s.rgb {
             Some((r, g, b)) => RGBColor(r, g, b),
@@ -605,21 +606,11 @@ fn draw_panel<DB: DrawingBackend>(
             }
             .map_err(|e| e.to_string())?;
             if first && !s.label.is_empty() {
-                legend = true;
+                entries.push((s.label.as_str(), s.style, s.marker, color));
                 let (style, marker) = (s.style, s.marker);
                 anno.label(s.label.as_str()).legend(move |(x, y)| {
-                    let line = if style == Style::Points {
-                        Vec::new()
-                    } else {
-                        vec![(0, 0), (18, 0)]
-                    };
-                    EmptyElement::at((x, y))
-                        + PathElement::new(line, color.stroke_width(2))
-                        + marker_shape(
-                            marker.or((style == Style::Points).then_some(Marker::Circle)),
-                            (9, 0),
-                            color,
-                        )
+                    let (line, mark) = legend_sample(style, marker, color);
+                    EmptyElement::at((x, y)) + line + mark
                 });
             }
             if let (Some(m), false) = (s.marker, s.style == Style::Points) {
@@ -647,9 +638,9 @@ fn draw_panel<DB: DrawingBackend>(
                 .map_err(|e| e.to_string())?;
         }
     }
-    match (legend, side) {
-        (true, Some(side)) => draw_side_legend(panel, &side)?,
-        (true, None) => chart
+    match (entries.is_empty(), side) {
+        (false, Some(side)) => draw_side_legend(&entries, &side)?,
+        (false, None) => chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK.mix(0.3))
@@ -657,53 +648,55 @@ fn draw_panel<DB: DrawingBackend>(
             .position(corner)
             .draw()
             .map_err(|e| e.to_string())?,
-        (false, _) => {}
+        (true, _) => {}
     }
     Ok(())
 }
 
 /// The legend as a column of its own right of the plotting area (where no corner is free, see
-/// [`legend_corner`]): one row of 20 px per labelled series with data, its line sample and
-/// marker as in the plot, from the top of the plotting area down.
+/// [`legend_corner`]): one row of 20 px per [`LegendEntry`], its sample
+/// as in the plot's own legend, from the top of the plotting area down.
 fn draw_side_legend<DB: DrawingBackend>(
-    panel: &Panel,
+    entries: &[LegendEntry],
     side: &DrawingArea<DB, Shift>,
 ) -> Result<(), String> {
-    let (lx, ly) = (panel.log_x, panel.log_y);
-    let style = TextStyle::from(("sans-serif", 13).into_font()).color(&BLACK);
+    let text = TextStyle::from(("sans-serif", 13).into_font()).color(&BLACK);
     // The caption (about 26 px) and the margin (12 px) are above the plotting area.
-    let mut y = 12 + 26 + 10;
-    for (i, s) in panel.series.iter().enumerate() {
-        let drawn =
-            s.x.iter()
-                .zip(&s.y)
-                .any(|(&x, &v)| transform(x, lx).is_some() && transform(v, ly).is_some());
-        if s.label.is_empty() || !drawn {
-            continue;
-        }
-        let color = match s.rgb {
-            Some((r, g, b)) => RGBColor(r, g, b),
-            None => PALETTE[s.color.unwrap_or(i) % PALETTE.len()],
-        };
-        let line = if s.style == Style::Points {
-            Vec::new()
-        } else {
-            vec![(0, 0), (18, 0)]
-        };
-        let marker = s
-            .marker
-            .or((s.style == Style::Points).then_some(Marker::Circle));
-        side.draw(
-            &(EmptyElement::at((6, y))
-                + PathElement::new(line, color.stroke_width(2))
-                + marker_shape(marker, (9, 0), color)),
-        )
-        .map_err(|e| e.to_string())?;
-        side.draw(&Text::new(s.label.as_str(), (30, y - 7), style.clone()))
+    for (k, &(label, style, marker, color)) in entries.iter().enumerate() {
+        let y = 12 + 26 + 10 + 20 * k as i32;
+        let (line, mark) = legend_sample(style, marker, color);
+        side.draw(&(EmptyElement::at((6, y)) + line + mark))
             .map_err(|e| e.to_string())?;
-        y += 20;
+        side.draw(&Text::new(label, (30, y - 7), text.clone()))
+            .map_err(|e| e.to_string())?;
     }
     Ok(())
+}
+
+/// A pixel offset from an element's anchor.
+type Px = (i32, i32);
+
+/// One row of a legend: label, style, marker and colour of its series.
+type LegendEntry<'a> = (&'a str, Style, Option<Marker>, RGBColor);
+
+/// A legend row's sample of a series of `style` with `marker`, relative to the row's anchor:
+/// an 18 px line (none for points) and the marker at its middle (a circle for points without
+/// one).
+fn legend_sample(
+    style: Style,
+    marker: Option<Marker>,
+    color: RGBColor,
+) -> (PathElement<Px>, Polygon<Px>) {
+    let points = style == Style::Points;
+    let line = if points {
+        Vec::new()
+    } else {
+        vec![(0, 0), (18, 0)]
+    };
+    (
+        PathElement::new(line, color.stroke_width(2)),
+        marker_shape(marker.or(points.then_some(Marker::Circle)), (9, 0), color),
+    )
 }
 
 /// The marker `m` (none: nothing) as a filled polygon at pixel offset `(x, y)` of its
