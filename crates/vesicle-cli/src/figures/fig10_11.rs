@@ -3,11 +3,9 @@
 //! attractor (eta = 8, gamma_m = 10, gamma_0 = 5), with the locking windows. Fig. 11: the
 //! frequency response and the amplitude dependence.
 
-use super::{fx, model, trace, Claim, FigureOutput};
+use super::{fx, model, rest_starts, trace, Claim, FigureOutput};
 use rayon::prelude::*;
-use vesicle_ks::analysis::attractors::{
-    find_attractors, initial_angles, AttractorOptions, ConvergenceOptions,
-};
+use vesicle_ks::analysis::attractors::{find_attractors, AttractorOptions, ConvergenceOptions};
 use vesicle_ks::analysis::default_method;
 use vesicle_ks::analysis::fold::alpha_bounds;
 use vesicle_ks::analysis::mean_shear::{locking_window, return_map};
@@ -746,10 +744,7 @@ fn mean_shear_response_claims<I: vesicle_ks::integrate::Integrator + Sync>(
         .map(|&f| {
             let m = model(1.0, 2.0, 1.0, f);
             let map = StroboscopicMap::new(&m, method).expect("oscillatory shear");
-            let init: Vec<(f64, [f64; 2])> = initial_angles(12)
-                .into_iter()
-                .map(|x| (x, [0.325, x * std::f64::consts::PI]))
-                .collect();
+            let init = rest_starts(12);
             let t = find_attractors(&map, &m.shear, &init, &AttractorOptions::default(), &|| {});
             (
                 f,

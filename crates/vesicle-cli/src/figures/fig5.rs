@@ -2,7 +2,7 @@
 //! saddles; (b), (c) alpha(t) and theta(t) on the limit cycles; (d), (e) the two limit
 //! cycles at f = 0.25 for three parameter sets.
 
-use super::{fx, model, trace, Claim, FigureOutput};
+use super::{fx, model, rest_starts, trace, Claim, FigureOutput};
 use std::f64::consts::PI;
 use vesicle_ks::analysis::attractors::{
     find_attractors, initial_angles, AttractorOptions, CycleClass,
@@ -290,10 +290,7 @@ pub(super) fn fig5de() -> FigureOutput {
     for (k, &(g0, eta)) in [(3.0, 1.0), (6.0, 10.0), (8.0, 1.0)].iter().enumerate() {
         let m = model(eta, 0.0, g0, f);
         let map = StroboscopicMap::new(&m, &method).expect("oscillatory shear");
-        let init: Vec<(f64, [f64; 2])> = initial_angles(16)
-            .into_iter()
-            .map(|x| (x, [0.325, x * PI]))
-            .collect();
+        let init = rest_starts(16);
         let t = find_attractors(&map, &m.shear, &init, &AttractorOptions::default(), &|| {});
         counts.push(format!("({g0},{eta}): {}", t.attractors.len()));
         // evidence: every period-1 fixed point (stable or not) with its leading multiplier

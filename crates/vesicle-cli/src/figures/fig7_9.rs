@@ -1,11 +1,9 @@
 //! Figs. 7-9: TB- and SW-based cycles at gamma_0 = 10: time evolutions (Figs. 7, 9) and the
 //! frequency response with increasing and decreasing f (hysteresis, Fig. 8).
 
-use super::{fx, model, trace, Claim, FigureOutput};
+use super::{fx, model, rest_starts, trace, Claim, FigureOutput};
 use std::f64::consts::PI;
-use vesicle_ks::analysis::attractors::{
-    find_attractors, initial_angles, AttractorOptions, ConvergenceOptions,
-};
+use vesicle_ks::analysis::attractors::{find_attractors, AttractorOptions, ConvergenceOptions};
 use vesicle_ks::analysis::default_method;
 use vesicle_ks::analysis::response::{log_frequencies, sweep, CycleMeasures, Window};
 use vesicle_ks::analysis::strobe::StroboscopicMap;
@@ -54,10 +52,7 @@ fn search_asymmetric(f: f64) -> Vec<(usize, f64, f64)> {
     let m = model(8.0, 0.0, 10.0, f);
     let method = default_method();
     let map = StroboscopicMap::new(&m, &method).expect("oscillatory shear");
-    let init: Vec<(f64, [f64; 2])> = initial_angles(16)
-        .into_iter()
-        .map(|x| (x, [0.325, x * PI]))
-        .collect();
+    let init = rest_starts(16);
     let mut opts = AttractorOptions::default();
     opts.convergence.max_periods = 3000;
     let t = find_attractors(&map, &m.shear, &init, &opts, &|| {});
@@ -283,10 +278,7 @@ pub(super) fn fig9(tick: &(dyn Fn() + Sync)) -> FigureOutput {
         let map = StroboscopicMap::new(&m, &method).expect("oscillatory shear");
         // 48 angles: the second SW cycle at f = 0.01 has a basin of ~4% of the initial angles
         // (two of 48), which a coarser grid misses
-        let init: Vec<(f64, [f64; 2])> = initial_angles(48)
-            .into_iter()
-            .map(|x| (x, [0.325, x * PI]))
-            .collect();
+        let init = rest_starts(48);
         let mut opts = AttractorOptions::default();
         opts.convergence.max_periods = 3000;
         let t = find_attractors(&map, &m.shear, &init, &opts, tick);

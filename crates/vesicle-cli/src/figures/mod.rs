@@ -15,7 +15,7 @@ mod fig7_9;
 
 use serde::Serialize;
 use std::f64::consts::PI;
-use vesicle_ks::analysis::attractors::{converge, ConvergenceOptions, Outcome};
+use vesicle_ks::analysis::attractors::{converge, initial_angles, ConvergenceOptions, Outcome};
 use vesicle_ks::analysis::default_method;
 use vesicle_ks::analysis::strobe::{reduce_theta_over_pi, StroboscopicMap};
 use vesicle_ks::model::{Deformable, PaperFitV09, ShearProtocol, Viscosities};
@@ -218,6 +218,16 @@ pub(crate) fn model(eta_in: f64, mean: f64, amplitude: f64, f: f64) -> Deformabl
             frequency: f,
         },
     )
+}
+
+/// The attractor searches' starts: alpha = 0.325 (the initial shape of the figures' scenes)
+/// at each of the `n` angles of [`initial_angles`] (in units of pi), each labelled by its
+/// angle over pi.
+pub(crate) fn rest_starts(n: usize) -> Vec<(f64, [f64; 2])> {
+    initial_angles(n)
+        .into_iter()
+        .map(|x| (x, [0.325, x * PI]))
+        .collect()
 }
 
 /// A limit cycle sampled densely: `t f` (from a stroboscopic time), alpha, theta/pi.
