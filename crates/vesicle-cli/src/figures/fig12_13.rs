@@ -150,6 +150,15 @@ fn evolution_panel(dists: &[Distribution], peclet: f64, f: f64, title: &str) -> 
     panel
 }
 
+/// Ensemble histogram points drawn over the Fokker-Planck line of the same distribution, in
+/// that line's palette colour: as crosses (two thin strokes), so the line stays visible
+/// between and through them; filled circles of the line's colour hid it.
+fn ensemble_points(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>, color: usize) -> Series {
+    Series::points(label, x, y)
+        .color(color)
+        .marker(vesicle_plot::Marker::Cross)
+}
+
 /// Ensemble of `trajectories` stochastic Heun paths (seed 2010, uniform start) at
 /// `t = (periods + phase)/f` for each phase; histograms of 50 bins.
 #[allow(clippy::too_many_arguments)]
@@ -411,7 +420,7 @@ pub(super) fn fig12(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOut
             ));
             if j == 2 {
                 let (x, y) = curve(&ds[j]);
-                b = b.with(Series::points("ensemble t f = n + 2/8", x, y).color(j));
+                b = b.with(ensemble_points("ensemble t f = n + 2/8", x, y, j));
             }
         }
         let d = &ds[0];
@@ -426,7 +435,7 @@ pub(super) fn fig12(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOut
         ey.push(d.width);
         if chi == 100.0 {
             let (x, y) = curve(d);
-            c = c.with(Series::points("ensemble χ = 100", x, y).color(2));
+            c = c.with(ensemble_points("ensemble χ = 100", x, y, 2));
         }
     }
 
@@ -629,7 +638,7 @@ pub(super) fn fig13(quick: bool, tick: &(dyn Fn() + Sync)) -> Fallible<FigureOut
                 let (ex_, ey_) = curve(d);
                 dpanel = dpanel
                     .with(Series::line(format!("FP {phase}"), x, y).color(k))
-                    .with(Series::points("ensemble", ex_, ey_).color(k));
+                    .with(ensemble_points(format!("ensemble {phase}"), ex_, ey_, k));
             }
         }
         ex.push(chi);

@@ -10,7 +10,6 @@ use vesicle_ks::analysis::attractors::{
     classify_cycle, converge, ConvergenceOptions, CycleClass, Outcome,
 };
 use vesicle_ks::analysis::bifurcation::{cycle_options, second_cycle_bifurcation, SecondCycle};
-use vesicle_ks::analysis::continuation::{BifurcationKind, Event, LostReason};
 use vesicle_ks::analysis::strobe::StroboscopicMap;
 use vesicle_ks::analysis::{default_method, steady};
 use vesicle_ks::model::PaperFitV09;
@@ -287,23 +286,7 @@ fn lower_eta_claim(
 /// The type label of the first destabilising event of a second cycle.
 fn event_label(s: &SecondCycle) -> &'static str {
     match &s.first {
-        Some(Event::Bifurcation(b)) => match b.kind {
-            BifurcationKind::Fold => "fold",
-            // Followed as a fixed point of P, the symmetry-breaking pitchfork is a multiplier
-            // +1 where the branch does not turn: a branch point of P.
-            BifurcationKind::SymmetryBreakingPitchfork | BifurcationKind::BranchPoint => {
-                "pitchfork"
-            }
-            BifurcationKind::NeimarkSacker => "Neimark-Sacker",
-            BifurcationKind::PeriodDoubling => "period doubling",
-            _ => "other",
-        },
-        Some(Event::Lost {
-            reason: LostReason::ReachesSphere { .. },
-            ..
-        }) => "reaches sphere",
-        Some(Event::Lost { .. }) => "lost",
-        Some(_) => "other",
+        Some(e) => super::event_kind(e),
         None if s.branch.is_none() => "no cycle",
         None => "none",
     }

@@ -4,9 +4,16 @@
 use super::{fx, model, rest_starts, trace, Claim, FigureOutput};
 use std::f64::consts::PI;
 use vesicle_ks::analysis::attractors::{find_attractors, AttractorOptions, ConvergenceOptions};
+use vesicle_ks::analysis::bifurcation::{cycle_options, follow_cycle};
+use vesicle_ks::analysis::continuation::ContinuationOptions;
 use vesicle_ks::analysis::default_method;
-use vesicle_ks::analysis::response::{log_frequencies, sweep, CycleMeasures, Window};
+use vesicle_ks::analysis::fixed_points::{newton, NewtonOptions};
+use vesicle_ks::analysis::fold::alpha_bounds;
+use vesicle_ks::analysis::response::{
+    log_frequencies, sweep, CycleMeasures, MeasureStatus, Window,
+};
 use vesicle_ks::analysis::strobe::StroboscopicMap;
+use vesicle_ks::integrate::Integrator;
 use vesicle_plot::{Figure, Panel, Series};
 
 pub(super) fn fig7() -> FigureOutput {
@@ -266,6 +273,7 @@ pub(super) fn fig8(tick: &(dyn Fn() + Sync)) -> FigureOutput {
     ];
     claims.push(sw_peaks_claim(&freqs, &sw_up, &sw_down));
     claims.push(tb_regions_claim(&freqs, &tb_up, &tb_down));
+    claims.push(sw_transitions_claim(&freqs, &sw_up, &sw_down, &method));
     (Figure::new("fig8", "Fig. 8: frequency response of SW (10, 6) and TB (10, 8) cycles. (a), (b): increasing f (solid, red) and decreasing f (dashed, blue) sweeps; (c): max (red) and min (blue) of alpha_D on the increasing sweep; (c, inset): peak-to-peak theta, increasing f (red line) and decreasing f (blue points), log scale. Gaps: frequencies where a sweep's cycle did not converge or its trajectory failed", 2).with(pa).with(pb).with(pc).with(pci), claims)
 }
 
@@ -462,6 +470,117 @@ fn tb_regions_claim(freqs: &[f64], up: &[CycleMeasures], down: &[CycleMeasures])
                 .join(", "),
             100.0 * (step.exp() - 1.0),
             100.0 * ((3.0 * step).exp() - 1.0)
+        ),
+    )
+}
+
+/// What following one sweep's cycle over one grid step found.
+enum StepEnd {
+    /// The sweep's cycle there is not a converged period-1 cycle, or Newton did not refine it
+    /// into a stable fixed point of `P` (the reason).
+    Skipped(&'static str),
+    /// It stays an attractor over the whole step.
+    Stable,
+    /// It stops being an attractor at `f` by an event of this type.
+    Ends(f64, &'static str),
+}
+
+/// Sec. V, at (10, 6): "the domains of multiple limit cycles ... appear or disappear via
+/// saddle-node and Hopf bifurcations". A sweep of Fig. 8a-b stays on its cycle until that cycle
+/// stops being an attractor, so every domain edge a sweep crosses is the end of the cycle it
+/// was on. Each converged period-1 cycle of both sweeps is refined by Newton and followed over
+/// one grid step in the sweep's direction ([`follow_cycle`], stopping at the first
+/// destabilising event), which locates the end between grid points and gives its type. Under
+/// the stroboscopic map a saddle-node of cycles is a fold (a multiplier through +1) and the
+/// Hopf bifurcation of a cycle is a Neimark-Sacker bifurcation (a complex pair through the
+/// unit circle, where the quasi-periodic oscillation is born).
+fn sw_transitions_claim<I: Integrator + Sync>(
+    freqs: &[f64],
+    up: &[CycleMeasures],
+    down: &[CycleMeasures],
+    method: &I,
+) -> Claim {
+    use rayon::prelude::*;
+    let opts = ContinuationOptions {
+        stop_when_destabilised: true,
+        ..cycle_options()
+    };
+    let family = |f: f64| model(6.0, 0.0, 10.0, f);
+    // (sweep, its cycle at the step's start, start f, end f)
+    let mut steps: Vec<(&str, &CycleMeasures, f64, f64)> = Vec::new();
+    for i in 0..freqs.len().saturating_sub(1) {
+        steps.push(("increasing", &up[i], freqs[i], freqs[i + 1]));
+        steps.push(("decreasing", &down[i + 1], freqs[i + 1], freqs[i]));
+    }
+    let ends: Vec<StepEnd> = steps
+        .par_iter()
+        .map(|&(_, m, fa, fb)| {
+            if !matches!(m.status, MeasureStatus::Ok) || m.period != 1 || m.state.len() != 2 {
+                return StepEnd::Skipped("not a converged period-1 cycle");
+            }
+            let at = family(fa);
+            let Ok(map) = StroboscopicMap::new(&at, method) else {
+                return StepEnd::Skipped("no map");
+            };
+            let y = [m.state[0], m.state[1]];
+            let fp = match newton(
+                &map,
+                y,
+                Some(m.winding),
+                alpha_bounds(),
+                &NewtonOptions::default(),
+            ) {
+                Ok(p) if p.stable => p,
+                Ok(_) => return StepEnd::Skipped("Newton found an unstable point"),
+                Err(_) => return StepEnd::Skipped("Newton did not converge"),
+            };
+            let branch = follow_cycle(&family, method, &fp, 1, (fa, fb), &opts);
+            // the last continuation step may cross the step's end and locate an event just
+            // beyond it: that event belongs to the next grid step (whose own continuation
+            // locates it), so it is not counted twice
+            let (lo, hi) = (fa.min(fb), fa.max(fb));
+            match branch.first_destabilising() {
+                Some(e) if (lo..=hi).contains(&e.parameter()) => {
+                    StepEnd::Ends(e.parameter(), super::event_kind(e))
+                }
+                _ => StepEnd::Stable,
+            }
+        })
+        .collect();
+    let mut located: Vec<String> = Vec::new();
+    let (mut folds, mut hopf, mut pitchforks, mut doublings, mut other, mut stable) =
+        (0, 0, 0, 0, 0, 0);
+    let mut skipped: std::collections::BTreeMap<&str, usize> = Default::default();
+    for ((sweep, ..), end) in steps.iter().zip(&ends) {
+        match end {
+            StepEnd::Skipped(why) => *skipped.entry(why).or_default() += 1,
+            StepEnd::Stable => stable += 1,
+            StepEnd::Ends(f, kind) => {
+                match *kind {
+                    "fold" => folds += 1,
+                    "Neimark-Sacker" => hopf += 1,
+                    "pitchfork" => pitchforks += 1,
+                    "period doubling" => doublings += 1,
+                    _ => other += 1,
+                }
+                located.push(format!("f = {} ({sweep} sweep): {kind}", fx(*f, 5)));
+            }
+        }
+    }
+    Claim::new(
+        "Sec. V / Fig. 4c: at (10, 6) the domains of multiple limit cycles appear or disappear via saddle-node and Hopf bifurcations",
+        "saddle-node and Hopf",
+        format!(
+            "{} cycle ends located: {folds} folds (saddle-node), {hopf} Neimark-Sacker (Hopf of the cycle), {pitchforks} symmetry-breaking pitchforks, {doublings} period doublings, {other} other",
+            folds + hopf + pitchforks + doublings + other
+        ),
+        "gamma_0 = 10, eta = 6, the sweeps of Fig. 8a-b (80 log-spaced f, 0.005..0.3)",
+        folds > 0 && hopf > 0 && pitchforks + doublings + other == 0,
+        format!(
+            "every converged period-1 cycle of both sweeps, refined by Newton, followed over one grid step in the sweep's direction by pseudo-arclength continuation in ln f to its first destabilising event (type from the multipliers of P, or of Q for a symmetric cycle). Ends: {}. {stable} steps stay stable; skipped: {}. agree = at least one fold and one Neimark-Sacker, and no end of another type. Read by the multipliers of P alone, a symmetry-breaking pitchfork is also a multiplier through +1 like a saddle-node, so that reading counts {} saddle-nodes, {hopf} Hopf and {doublings} period doublings (a multiplier through -1), which neither reading calls a saddle-node or Hopf bifurcation",
+            if located.is_empty() { "none".to_string() } else { located.join("; ") },
+            skipped.iter().map(|(k, v)| format!("{v} ({k})")).collect::<Vec<_>>().join(", "),
+            folds + pitchforks
         ),
     )
 }

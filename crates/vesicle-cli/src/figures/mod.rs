@@ -16,6 +16,7 @@ mod fig7_9;
 use serde::Serialize;
 use std::f64::consts::PI;
 use vesicle_ks::analysis::attractors::{converge, initial_angles, ConvergenceOptions, Outcome};
+use vesicle_ks::analysis::continuation::{BifurcationKind, Event, LostReason};
 use vesicle_ks::analysis::default_method;
 use vesicle_ks::analysis::strobe::{reduce_theta_over_pi, StroboscopicMap};
 use vesicle_ks::model::{Deformable, PaperFitV09, ShearProtocol, Viscosities};
@@ -223,6 +224,30 @@ pub(crate) fn model(eta_in: f64, mean: f64, amplitude: f64, f: f64) -> Deformabl
 /// The attractor searches' starts: alpha = 0.325 (the initial shape of the figures' scenes)
 /// at each of the `n` angles of [`initial_angles`] (in units of pi), each labelled by its
 /// angle over pi.
+/// The type label of an event along a cycle's branch (Figs. 3b and 8): the bifurcation's
+/// type, or why the branch ended.
+pub(crate) fn event_kind(e: &Event) -> &'static str {
+    match e {
+        Event::Bifurcation(b) => match b.kind {
+            BifurcationKind::Fold => "fold",
+            // Followed as a fixed point of P, the symmetry-breaking pitchfork is a multiplier
+            // +1 where the branch does not turn: a branch point of P.
+            BifurcationKind::SymmetryBreakingPitchfork | BifurcationKind::BranchPoint => {
+                "pitchfork"
+            }
+            BifurcationKind::NeimarkSacker => "Neimark-Sacker",
+            BifurcationKind::PeriodDoubling => "period doubling",
+            _ => "other",
+        },
+        Event::Lost {
+            reason: LostReason::ReachesSphere { .. },
+            ..
+        } => "reaches sphere",
+        Event::Lost { .. } => "lost",
+        _ => "other",
+    }
+}
+
 pub(crate) fn rest_starts(n: usize) -> Vec<(f64, [f64; 2])> {
     initial_angles(n)
         .into_iter()
