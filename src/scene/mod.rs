@@ -559,7 +559,7 @@ impl Scene {
         method: &Method,
         clock: &Clock,
     ) -> Result<Trajectory, IntegrateError> {
-        crate::with_model!(self, |model, y0| self.run_field(
+        crate::with_model!(self, |model, y0| self.run_on(
             &Clocked { model, clock },
             y0,
             method
@@ -568,11 +568,15 @@ impl Scene {
 
     /// Integrates the scene with another integrator.
     pub fn run_with(&self, method: &Method) -> Result<Trajectory, IntegrateError> {
-        crate::with_model!(self, |model, y0| self.run_field(model, y0, method))
+        crate::with_model!(self, |model, y0| self.run_on(model, y0, method))
     }
 
-    /// The run of [`Scene::run_with`] on a given field (the scene's model, or it wrapped).
-    fn run_field<const N: usize, M: VectorField<N>>(
+    /// The run of [`Scene::run_with`] on `field` in place of the scene's model: for a wrapper
+    /// of that model (a progress clock, a recorder of the evaluated states), which
+    /// [`with_model!`](crate::with_model) hands out together with `y0`, the scene's initial
+    /// state. Any other field is integrated over the scene's times and output as well; the
+    /// result then describes that field, not the scene.
+    pub fn run_on<const N: usize, M: VectorField<N>>(
         &self,
         model: &M,
         y0: [f64; N],

@@ -4,9 +4,8 @@
 
 use super::Failure;
 use std::path::PathBuf;
-use vesicle_harness::bench::{self, Row};
-use vesicle_ks::integrate::diffsol::Scheme;
-use vesicle_ks::integrate::{Explicit, Kind, Ladder, Method, Pair};
+use vesicle_harness::bench::{self, overhead, Row};
+use vesicle_ks::integrate::{Explicit, Ladder, Method, Pair};
 use vesicle_ks::scene::{Scene, SceneFile};
 
 /// Options of the work-precision run.
@@ -15,20 +14,6 @@ pub struct Options {
     pub quick: bool,
     /// Output directory.
     pub out: PathBuf,
-}
-
-fn scene_files(quick: bool) -> Result<Vec<PathBuf>, Failure> {
-    let dir = vesicle_harness::repo_root().join("bench").join("scenes");
-    let mut v: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .map_err(|e| Failure::io(format!("cannot read {}: {e}", dir.display())))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "json"))
-        .collect();
-    v.sort();
-    if quick {
-        v.retain(|p| p.ends_with("tt.json"));
-    }
-    Ok(v)
 }
 
 /// Runs the benchmark.
@@ -61,9 +46,9 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
     let load_before = bench::load_average();
     let mut rows: Vec<Row> = Vec::new();
     let mut names = Vec::new();
-    let mut overhead = Vec::new();
+    let mut overheads = Vec::new();
     let mut costs: Vec<(String, f64)> = Vec::new();
-    let files = scene_files(opts.quick)?;
+    let files = bench::scene_files(opts.quick).map_err(Failure::io)?;
     let ours = bench::our_methods(&ladder);
     let peer_names = peers::peer_names().map_err(ref_err)?;
     let pb = vesicle_harness::progress::bar(
@@ -82,7 +67,11 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
         let scene = scene.with_times(bench::error_times(&scene))?;
         let reference = peers::reference(&spec, &name, scene.times()).map_err(ref_err)?;
         for m in &ours {
-            rows.push(bench::our_row(&scene, &name, &reference, m, budget));
+            let row = bench::our_row(&scene, &name, &reference, m, budget);
+            if overhead::reported(m) {
+                overheads.extend(overhead::OverheadRow::of(&scene, &row, m));
+            }
+            rows.push(row);
             pb.inc(1);
         }
         for peer in &peer_names {
@@ -102,24 +91,10 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
                 pb.inc(1);
             }
         }
-        // Overhead of our explicit methods: wall time against RHS evaluations x RHS cost.
-        let traj = scene
-            .run_with(&Method::Explicit(Explicit::new(Pair::Dop853, 1e-9, 1e-11)))
-            .map_err(|e| Failure::io(e.to_string()))?;
-        let cost = bench::rhs_cost(&scene, &traj);
-        costs.push((name.clone(), cost));
-        for r in rows.iter().filter(|r| {
-            r.scene == name
-                && r.library == "vesicle-ks"
-                && (r.solver == "rk4"
-                    || Pair::from_name(&r.solver).is_some()
-                    // diffsol's explicit pair too (issue 14, item 5: its cost per step)
-                    || Scheme::from_name(&r.solver).is_some_and(|s| s.info().kind == Kind::Explicit))
-        }) {
-            if let (Some(w), Some(n)) = (r.wall_min, r.rhs_evals) {
-                overhead.push(serde_json::json!({"scene": name, "solver": r.solver, "rtol": r.rtol, "dt": r.dt, "wall_over_rhs_cost": w / (n as f64 * cost), "rhs_ns": cost * 1e9}));
-            }
-        }
+        // The time-budget table's limit: one RHS on the stage states of a dop853 rtol 1e-9 run.
+        let dop853 = Method::Explicit(Explicit::new(Pair::Dop853, 1e-9, 1e-11));
+        let cost = bench::rhs_cost(&scene, &dop853).map_err(|e| Failure::io(e.to_string()))?;
+        costs.push((name.clone(), cost.chained));
         names.push(name);
     }
     pb.finish_and_clear();
@@ -173,7 +148,7 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
         "error_measure": "max over the 200 evenly spaced samples and the stroboscopic points t = n/f of |alpha - ref| and |theta - ref|; reference SciPy DOP853 rtol 1e-13 checked against diffrax Dopri8 rtol 1e-13",
         "timing": "at least 5 timed runs after one warm-up: minimum, median, maximum; ratios of medians, a tie when the min-max bands overlap; JIT compile time separate",
         "rows": rows,
-        "overhead": overhead,
+        "overhead": overheads,
         "batch": batch,
     });
     std::fs::create_dir_all(&opts.out)
@@ -192,21 +167,8 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
     for (scene, cost) in costs.iter().filter(|(n, _)| n == "tt") {
         md += &bench::time_budget(&rows, scene, 1e-9, *cost);
     }
-    md += "\n## Overhead of our explicit methods and diffsol's tsit45 (minimum wall time / (RHS evaluations x one RHS))\n\n| scene | solver | setting | ratio | ns per RHS |\n|---|---|---|---|---|\n";
-    for o in &overhead {
-        md += &format!(
-            "| {} | {} | {} | {:.2} | {:.1} |\n",
-            o["scene"].as_str().unwrap_or(""),
-            o["solver"].as_str().unwrap_or(""),
-            o["rtol"]
-                .as_f64()
-                .map(|r| format!("rtol {r:.0e}"))
-                .or_else(|| o["dt"].as_f64().map(|d| format!("dt {d:.0e}")))
-                .unwrap_or_default(),
-            o["wall_over_rhs_cost"].as_f64().unwrap_or(f64::NAN),
-            o["rhs_ns"].as_f64().unwrap_or(f64::NAN)
-        );
-    }
+    md += "\n## Overhead of our explicit methods and diffsol's tsit45 (minimum wall time / (RHS evaluations x one RHS on the run's own stage states))\n\n";
+    md += &overhead::table(&overheads);
     md += &format!(
         "\n## Batch: {n} initial angles of the TT scene at rtol 1e-8\n\n```json\n{}\n```\n",
         serde_json::to_string_pretty(&batch).expect("json")

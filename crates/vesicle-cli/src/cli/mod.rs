@@ -199,6 +199,14 @@ enum BenchAction {
         #[arg(long, default_value = "bench/results")]
         out: PathBuf,
     },
+    /// Overhead of our explicit methods: wall time against RHS evaluations x one RHS on the
+    /// run's own stage states, every configuration of the full ladder on the four bench scenes
+    /// (no peers, no Python; writes overhead.md/.json).
+    Overhead {
+        /// Output directory.
+        #[arg(long, default_value = "bench/results")]
+        out: PathBuf,
+    },
     /// Width at chi = 1000, f = 0.1 (Jeffery) to 3 digits: Fokker-Planck against the ensemble,
     /// side by side, and the ensemble's throughput on 1 and 2 threads (writes noise.md/.json).
     Noise {
@@ -426,6 +434,38 @@ fn work_precision(_quick: bool, _out: PathBuf) -> Result<(), Failure> {
     Err(Failure::invalid("`bench work-precision` runs the peers through the Python bridge: `bash ci/setup-bench.sh`, then `cargo run --release --features vesicle-cli/reference -- bench work-precision`"))
 }
 
+/// `vesicle bench overhead`: runs [`vesicle_harness::bench::overhead::run`] on the bench
+/// scenes over the full ladder, prints the Markdown and writes `overhead.md` and
+/// `overhead.json` into `out`.
+fn bench_overhead(out: &std::path::Path) -> Result<(), Failure> {
+    use vesicle_harness::bench::{self, overhead};
+    let scenes = bench::scene_files(false)
+        .map_err(Failure::io)?
+        .iter()
+        .map(|p| {
+            let name = p.file_stem().and_then(|s| s.to_str()).unwrap_or("scene");
+            Ok((name.to_string(), vesicle_ks::scene::SceneFile::read(p)?))
+        })
+        .collect::<Result<Vec<_>, Failure>>()?;
+    let budget = bench::Budget {
+        limit_s: 30.0,
+        repeats_s: 2.0,
+    };
+    let r = overhead::run(&scenes, &vesicle_ks::integrate::Ladder::BENCH, budget)
+        .map_err(Failure::io)?;
+    let md = r.markdown();
+    output::write_stdout(&md)?;
+    std::fs::create_dir_all(out)
+        .map_err(|e| Failure::io(format!("cannot create {}: {e}", out.display())))?;
+    output::write_file(&out.join("overhead.md"), md.as_bytes())?;
+    output::write_file(
+        &out.join("overhead.json"),
+        serde_json::to_string_pretty(&r)
+            .unwrap_or_default()
+            .as_bytes(),
+    )
+}
+
 /// `vesicle bench noise`: runs [`vesicle_harness::bench::noise::run`], prints the Markdown and
 /// writes `noise.md` and `noise.json` into `out`.
 fn bench_noise(trajectories: usize, periods: usize, out: &std::path::Path) -> Result<(), Failure> {
@@ -563,6 +603,9 @@ fn dispatch(command: Command, limit: f64) -> Result<(), Failure> {
         Command::Bench {
             action: BenchAction::WorkPrecision { quick, out },
         } => work_precision(quick, out),
+        Command::Bench {
+            action: BenchAction::Overhead { out },
+        } => bench_overhead(&out),
         Command::Bench {
             action:
                 BenchAction::Noise {

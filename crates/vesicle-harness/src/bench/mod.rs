@@ -14,15 +14,15 @@
 
 mod error;
 pub mod noise;
+pub mod overhead;
+mod rhs_cost;
 
 pub use error::BenchError;
+pub use rhs_cost::{rhs_cost, RhsCost};
 
 use serde::Serialize;
 use std::time::Instant;
-use vesicle_ks::analysis::attractors::initial_state;
-use vesicle_ks::analysis::strobe::theta_index;
 use vesicle_ks::integrate::{Ladder, Method};
-use vesicle_ks::model::VectorField;
 use vesicle_ks::scene::{Scene, Trajectory};
 use vesicle_ks::Samples;
 use vesicle_plot::{Figure, Marker, Panel, Series};
@@ -201,11 +201,44 @@ pub fn error_times(scene: &Scene) -> Vec<f64> {
     t
 }
 
+/// The benchmark scenes `bench/scenes/*.json` of this source tree, sorted (`quick`: the TT
+/// scene only).
+pub fn scene_files(quick: bool) -> Result<Vec<std::path::PathBuf>, String> {
+    let dir = crate::repo_root().join("bench").join("scenes");
+    let mut v: Vec<std::path::PathBuf> = std::fs::read_dir(&dir)
+        .map_err(|e| format!("cannot read {}: {e}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    v.sort();
+    if quick {
+        v.retain(|p| p.ends_with("tt.json"));
+    }
+    Ok(v)
+}
+
 /// The 1-, 5- and 15-minute load averages of the machine (`/proc/loadavg`), for the report.
 pub fn load_average() -> String {
     std::fs::read_to_string("/proc/loadavg")
         .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
         .unwrap_or_else(|_| "unknown".into())
+}
+
+impl Row {
+    /// An empty row of ours: `method` on scene `name`, its setting filled in.
+    pub fn ours(name: &str, method: &Method) -> Self {
+        Row {
+            scene: name.into(),
+            library: "vesicle-ks".into(),
+            solver: method.name().into(),
+            rtol: method.tolerances().map(|t| t.0),
+            dt: match method {
+                Method::Rk4(r) => Some(r.dt),
+                _ => None,
+            },
+            ..Row::default()
+        }
+    }
 }
 
 /// Runs one of our configurations on a scene and measures it.
@@ -216,17 +249,7 @@ pub fn our_row(
     method: &Method,
     budget: Budget,
 ) -> Row {
-    let mut row = Row {
-        scene: name.into(),
-        library: "vesicle-ks".into(),
-        solver: method.name().into(),
-        rtol: method.tolerances().map(|t| t.0),
-        dt: match method {
-            Method::Rk4(r) => Some(r.dt),
-            _ => None,
-        },
-        ..Row::default()
-    };
+    let mut row = Row::ours(name, method);
     // Repeats stop after `budget.repeats_s` (at least MIN_REPEATS), so slow configurations
     // cost a few runs only.
     let limit_s = budget.limit_s;
@@ -253,40 +276,6 @@ fn fill(row: &mut Row, reference: &Reference, traj: &Trajectory, timing: Timing)
     row.steps = Some(traj.stats.steps);
     row.rejected = Some(traj.stats.rejected);
     row.rhs_evals = Some(traj.stats.rhs_evals);
-}
-
-/// Cost of one RHS evaluation of a scene's model in seconds, measured on the states of a
-/// trajectory (so branches and magnitudes are realistic): the fastest of many short passes
-/// over those states. A pass lasts tens of microseconds, as one of our timed runs lasts
-/// below a millisecond, so on a loaded machine a pass that the scheduler interrupted is
-/// discarded like a slow run is; one long timing would include every interruption, inflate
-/// the cost and make `wall / limit` read below 1.
-pub fn rhs_cost(scene: &Scene, traj: &Trajectory) -> f64 {
-    vesicle_ks::with_model!(scene, |model, _y0| {
-        let ti = theta_index(model);
-        let states: Vec<(f64, _)> = traj
-            .samples
-            .iter()
-            .map(|(t, a, th)| (t, initial_state(ti, a, th)))
-            .collect();
-        // About 200 evaluations a pass, 2000 passes: 4e5 evaluations, ~0.1 s in all.
-        let per_pass = 200 / states.len().max(1) + 1;
-        let mut best = f64::INFINITY;
-        for _ in 0..2000 {
-            let start = Instant::now();
-            let mut acc = 0.0;
-            for _ in 0..per_pass {
-                for (t, y) in &states {
-                    acc += std::hint::black_box(
-                        model.rhs(std::hint::black_box(*t), std::hint::black_box(y)),
-                    )[0];
-                }
-            }
-            std::hint::black_box(acc);
-            best = best.min(start.elapsed().as_secs_f64() / (per_pass * states.len()) as f64);
-        }
-        best
-    })
 }
 
 /// The fastest configuration of `library` on `scene` reaching `target` (by median wall
