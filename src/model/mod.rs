@@ -15,6 +15,7 @@ pub mod geometry;
 pub mod quasi_spherical;
 pub mod shape;
 pub mod shear;
+pub mod trig;
 
 pub use clock::{Clock, Clocked};
 pub use geometry::EllipsoidFamily;
@@ -226,7 +227,7 @@ impl<S: ShapeFunctions> VectorField<2> for Deformable<S> {
     fn rhs(&self, t: f64, y: &[f64; 2]) -> [f64; 2] {
         let [alpha, theta] = *y;
         let gamma = self.shear.rate(t);
-        let (sin2, cos2) = (2.0 * theta).sin_cos();
+        let (sin2, cos2) = trig::sin_cos(2.0 * theta);
         let b = tumbling_value(&self.shape, self.viscosities, alpha);
         let wall = 1.0 - alpha * alpha * self.inv_alpha_max2;
         let s = self.shape.restoring_force(alpha).value;
@@ -239,7 +240,7 @@ impl<S: ShapeFunctions> VectorField<2> for Deformable<S> {
     fn jacobian(&self, t: f64, y: &[f64; 2]) -> [[f64; 2]; 2] {
         let [alpha, theta] = *y;
         let gamma = self.shear.rate(t);
-        let (sin2, cos2) = (2.0 * theta).sin_cos();
+        let (sin2, cos2) = trig::sin_cos(2.0 * theta);
         let b = tumbling_factor(&self.shape, self.viscosities, alpha);
         let wall = 1.0 - alpha * alpha * self.inv_alpha_max2;
         let dwall = -2.0 * alpha * self.inv_alpha_max2;

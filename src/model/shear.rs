@@ -42,7 +42,7 @@ impl ShearProtocol {
         if self.frequency == 0.0 || self.amplitude == 0.0 {
             self.mean
         } else {
-            self.mean + self.amplitude * (2.0 * PI * self.frequency * t).sin()
+            self.mean + self.amplitude * super::trig::sin(2.0 * PI * self.frequency * t)
         }
     }
 

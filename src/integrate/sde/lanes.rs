@@ -15,7 +15,7 @@
 use super::rng::StreamRng;
 use super::{steps_for, SdeIntegrator, ShearDrivenSde, StageTime};
 use crate::error::IntegrateError;
-use crate::model::{DomainViolation, ShearProtocol};
+use crate::model::{trig, DomainViolation, ShearProtocol};
 use std::f64::consts::PI;
 use std::ops::{Add, Mul, Sub};
 
@@ -67,73 +67,18 @@ impl Mul for Lanes {
     }
 }
 
-/// Largest `|x|` for which [`sin_cos`]'s reduction is exact (`q DP1` exact for
-/// `|q| < 2^26`, `q = round(2x/pi)`); beyond it a lane falls back to libm.
-const REDUCTION_LIMIT: f64 = 1.0e8;
-
-/// `(sin x, cos x)` lane-wise, to about 1 ulp (checked against libm in the tests).
-///
-/// Cody–Waite reduction by quadrants, `x = q pi/2 + r`, `|r| <= pi/4`, with `pi/2` split in
-/// three parts (`DP1 + DP2 + DP3`, the first two with 26 significant bits so `q DP1`,
-/// `q DP2` are exact), then the minimax polynomials of S. L. Moshier's Cephes library
-/// (`sin.c`, "Cephes Mathematical Library", 1984–1992; also the coefficients of A. Fog's
-/// vector class library) on `[0, pi/4]`:
-///
-/// ```text
-/// sin r = r + r z P(z),   cos r = 1 - z/2 + z^2 Q(z),   z = r^2
-/// sin x = (+s, +c, -s, -c)[q mod 4],   cos x = (+c, -s, -c, +s)[q mod 4]
-/// ```
-/// `q` is rounded with the `1.5 * 2^52` shift (no SSE4.1 `round` needed), and `q mod 4` read
-/// from the low bits of the shifted value, so the whole body is branch-free and vectorises.
-/// A lane with `|x| > 1e8` or non-finite `x` gets libm's value (NaN for NaN and infinities).
+/// `(sin x, cos x)` lane-wise: [`trig::sin_cos_reduced`] on every lane (branch-free, so the
+/// loop vectorises), then libm's value on a lane with `|x| > 1e8` or non-finite `x`; each lane
+/// gets exactly the bits of the scalar [`trig::sin_cos`] (tested).
 #[inline(always)]
 pub fn sin_cos(x: Lanes) -> (Lanes, Lanes) {
-    const SHIFT: f64 = 6_755_399_441_055_744.0; // 1.5 * 2^52
-    const DP1: f64 = 2.0 * 7.85398125648498535156e-1;
-    const DP2: f64 = 2.0 * 3.77489470793079817668e-8;
-    const DP3: f64 = 2.0 * 2.69515142907905952645e-15;
-    const SIN: [f64; 6] = [
-        1.58962301576546568060e-10,
-        -2.50507477628578072866e-8,
-        2.75573136213857245213e-6,
-        -1.98412698295895385996e-4,
-        8.33333333332211858878e-3,
-        -1.66666666666666307295e-1,
-    ];
-    const COS: [f64; 6] = [
-        -1.13585365213876817300e-11,
-        2.08757008419747316778e-9,
-        -2.75573141792967388112e-7,
-        2.48015872888517045348e-5,
-        -1.38888888888730564116e-3,
-        4.16666666666665929218e-2,
-    ];
     let mut s_out = [0.0; LANES];
     let mut c_out = [0.0; LANES];
     for l in 0..LANES {
-        let shifted = x.0[l] * std::f64::consts::FRAC_2_PI + SHIFT;
-        let q = shifted - SHIFT;
-        let quadrant = shifted.to_bits();
-        let r = ((x.0[l] - q * DP1) - q * DP2) - q * DP3;
-        let z = r * r;
-        let mut p = SIN[0];
-        let mut c = COS[0];
-        for k in 1..6 {
-            p = p * z + SIN[k];
-            c = c * z + COS[k];
-        }
-        let s = r + r * z * p;
-        let c = (1.0 - 0.5 * z) + z * z * c;
-        // odd quadrant: sin and cos swap
-        let odd = 0u64.wrapping_sub(quadrant & 1);
-        let (sb, cb) = (s.to_bits(), c.to_bits());
-        let sin_bits = (cb & odd) | (sb & !odd);
-        let cos_bits = (sb & odd) | (cb & !odd);
-        s_out[l] = f64::from_bits(sin_bits ^ ((quadrant & 2) << 62));
-        c_out[l] = f64::from_bits(cos_bits ^ ((quadrant.wrapping_add(1) & 2) << 62));
+        (s_out[l], c_out[l]) = trig::sin_cos_reduced(x.0[l]);
     }
     for l in 0..LANES {
-        if x.0[l].is_nan() || x.0[l].abs() > REDUCTION_LIMIT {
+        if trig::needs_libm(x.0[l]) {
             (s_out[l], c_out[l]) = x.0[l].sin_cos();
         }
     }
@@ -312,37 +257,28 @@ mod tests {
         assert_eq!(run(true), run(false));
     }
 
-    /// The lane sine and cosine against libm on 2e5 points in [-200, 200] (the angles and
-    /// shear phases of the ensembles) and on a few far ones: Cephes states a peak relative
-    /// error of ~2.2e-16 on [-pi/4, pi/4]; after the exact reduction, |error| <= 2 ulp of 1
-    /// (4.4e-16) is the budget (either side may be 1 ulp off the true value).
+    /// Each lane gives the scalar `trig::sin_cos` bits (which is checked against libm in
+    /// `model::trig`), near zero, over the scenes' range, and beyond the reduction range.
     #[test]
-    fn sin_cos_matches_libm() {
-        let mut worst: f64 = 0.0;
-        let pad = |x: [f64; 4]| Lanes(std::array::from_fn(|l| x[l % 4]));
-        let mut check = |x: [f64; 4]| {
-            let (s, c) = sin_cos(pad(x));
-            for l in 0..4 {
-                let (es, ec) = x[l].sin_cos();
-                worst = worst.max((s.0[l] - es).abs()).max((c.0[l] - ec).abs());
+    fn sin_cos_is_the_scalar_kernel_per_lane() {
+        for i in 0..20_000 {
+            let base = -200.0 + 400.0 * (i as f64) / 20_000.0;
+            let x = Lanes([
+                base,
+                base + 1e-3,
+                -base * 0.37,
+                base * 1e-4,
+                1e12,
+                f64::NAN,
+                -1e9,
+                PI,
+            ]);
+            let (s, c) = sin_cos(x);
+            for l in 0..LANES {
+                let (es, ec) = trig::sin_cos(x.0[l]);
+                assert_eq!(s.0[l].to_bits(), es.to_bits(), "sin lane {l} at {}", x.0[l]);
+                assert_eq!(c.0[l].to_bits(), ec.to_bits(), "cos lane {l} at {}", x.0[l]);
             }
-        };
-        for i in 0..50_000 {
-            let base = -200.0 + 400.0 * (i as f64) / 50_000.0;
-            check([base, base + 1e-3, -base * 0.37, base * 1e-4]);
         }
-        check([1e7 + 0.3, -3e7, 9.9e7, 12345.678]);
-        assert!(worst <= 4.5e-16, "worst |error| {worst:e}");
-        // quadrant signs at exact multiples and the fallback beyond the reduction range
-        let (s, c) = sin_cos(pad([0.0, PI / 2.0, PI, -PI / 2.0]));
-        assert_eq!(
-            s.0[..4].iter().map(|v| v.signum()).collect::<Vec<_>>(),
-            [1.0, 1.0, 1.0, -1.0]
-        );
-        assert!((c.0[2] + 1.0).abs() < 1e-15 && (s.0[1] - 1.0).abs() < 1e-15);
-        let (s, c) = sin_cos(pad([1e12, f64::NAN, f64::INFINITY, -1e9]));
-        assert_eq!(s.0[0], 1e12f64.sin());
-        assert_eq!(c.0[3], (-1e9f64).cos());
-        assert!(s.0[1].is_nan() && c.0[2].is_nan());
     }
 }
