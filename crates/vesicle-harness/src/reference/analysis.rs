@@ -54,13 +54,12 @@ pub fn regenerate(golden_dir: &Path) -> Result<PathBuf, ReferenceError> {
             .map_err(|e| describe(py, "golden(spec)", e))?;
         to_json(py, result)
     });
-    let text = text.map_err(|message| ReferenceError::Python {
-        script: SCRIPT.into(),
-        scene: spec_path.display().to_string(),
-        library: "scipy".into(),
-        solver: "DOP853 + variational equations".into(),
-        message,
-    })?;
+    let text = text.map_err(ReferenceError::python(
+        SCRIPT,
+        &spec_path.display().to_string(),
+        "scipy",
+        "DOP853 + variational equations",
+    ))?;
     let result: serde_json::Value = serde_json::from_str(&text)
         .map_err(|e| fail(format!("the reference returned invalid JSON: {e}")))?;
     let result_json = serde_json::to_string(&result).expect("a JSON value serialises");

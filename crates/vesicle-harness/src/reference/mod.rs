@@ -55,6 +55,32 @@ pub enum ReferenceError {
     },
 }
 
+impl ReferenceError {
+    /// The constructor of [`ReferenceError::Python`] for one call site: `script` run on
+    /// `scene` with `library`/`solver` (`"-"` where none applies), taking the exception's
+    /// message; for `map_err` or a local `fail`.
+    pub fn python(
+        script: &str,
+        scene: &str,
+        library: &str,
+        solver: &str,
+    ) -> impl Fn(String) -> Self {
+        let (script, scene, library, solver) = (
+            script.to_string(),
+            scene.to_string(),
+            library.to_string(),
+            solver.to_string(),
+        );
+        move |message| ReferenceError::Python {
+            script: script.clone(),
+            scene: scene.clone(),
+            library: library.clone(),
+            solver: solver.clone(),
+            message,
+        }
+    }
+}
+
 /// Arrays and metadata returned by `vesicle_ref.solve.solve`.
 #[derive(Debug, Clone, Deserialize)]
 pub struct ReferenceSolution {
@@ -173,13 +199,7 @@ pub fn interpreter_versions() -> Result<(String, String), ReferenceError> {
     let embedded = Python::attach(|py| -> PyResult<String> {
         py.import("sys")?.getattr("version")?.extract()
     })
-    .map_err(|e| ReferenceError::Python {
-        script: "sys".into(),
-        scene: "-".into(),
-        library: "-".into(),
-        solver: "-".into(),
-        message: e.to_string(),
-    })?;
+    .map_err(|e| ReferenceError::python("sys", "-", "-", "-")(e.to_string()))?;
     Ok((embedded, venv_version))
 }
 
@@ -195,13 +215,7 @@ pub fn solve(
 ) -> Result<ReferenceSolution, ReferenceError> {
     check_environment()?;
     let scene_json = serde_json::to_string(scene).expect("scenes serialise");
-    let fail = |message: String| ReferenceError::Python {
-        script: SCRIPT.into(),
-        scene: scene_label.into(),
-        library: library.into(),
-        solver: solver.into(),
-        message,
-    };
+    let fail = ReferenceError::python(SCRIPT, scene_label, library, solver);
     let text: Result<String, String> = Python::attach(|py| {
         let m = module(py).map_err(|(what, e)| describe(py, &what, e))?;
         let result = m
@@ -219,7 +233,7 @@ pub fn solve(
             .map_err(|e| describe(py, "solve()", e))?;
         to_json(py, result)
     });
-    let text = text.map_err(fail)?;
+    let text = text.map_err(&fail)?;
     let sol: ReferenceSolution =
         serde_json::from_str(&text).map_err(|e| fail(format!("unexpected result shape: {e}")))?;
     if sol.samples.len() != t_eval.len() {

@@ -20,13 +20,7 @@ pub fn peer_names() -> Result<Vec<String>, ReferenceError> {
             .and_then(|p| p.extract::<Vec<String>>())
             .map_err(|e| describe(py, "PEERS", e))
     })
-    .map_err(|message| ReferenceError::Python {
-        script: SCRIPT.into(),
-        scene: "-".into(),
-        library: "-".into(),
-        solver: "-".into(),
-        message,
-    })
+    .map_err(ReferenceError::python(SCRIPT, "-", "-", "-"))
 }
 
 fn call(
@@ -45,13 +39,7 @@ fn call(
 /// Versions of the peer libraries.
 pub fn versions() -> Result<serde_json::Value, ReferenceError> {
     check_environment()?;
-    call("versions", |_, f| f.call0()).map_err(|message| ReferenceError::Python {
-        script: SCRIPT.into(),
-        scene: "-".into(),
-        library: "-".into(),
-        solver: "-".into(),
-        message,
-    })
+    call("versions", |_, f| f.call0()).map_err(ReferenceError::python(SCRIPT, "-", "-", "-"))
 }
 
 /// The reference of a benchmark scene: SciPy DOP853 and diffrax Dopri8 at rtol 1e-13,
@@ -167,13 +155,7 @@ pub fn peer_batch(
     t_end: f64,
 ) -> Result<(f64, Option<f64>, Vec<f64>), ReferenceError> {
     check_environment()?;
-    let fail = |message: String| ReferenceError::Python {
-        script: SCRIPT.into(),
-        scene: "batch".into(),
-        library: peer.into(),
-        solver: format!("rtol {rtol:e}"),
-        message,
-    };
+    let fail = ReferenceError::python(SCRIPT, "batch", peer, &format!("rtol {rtol:e}"));
     let scene_json = serde_json::to_string(scene).expect("scenes serialise");
     let v = call("run_peer_batch", |_, f| {
         f.call1((
@@ -186,7 +168,7 @@ pub fn peer_batch(
             3,
         ))
     })
-    .map_err(fail)?;
+    .map_err(&fail)?;
     if !v["error"].is_null() {
         return Err(fail(v["error"].as_str().unwrap_or("failed").to_string()));
     }

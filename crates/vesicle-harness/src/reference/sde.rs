@@ -90,13 +90,7 @@ pub fn solve_sde_path(
         message: format!("{method:?} has no diffrax counterpart to cross-check it with"),
     })?;
     let scene_json = serde_json::to_string(scene).expect("scenes serialise");
-    let fail = |message: String| ReferenceError::Python {
-        script: SCRIPT.into(),
-        scene: scene_label.into(),
-        library: "diffrax".into(),
-        solver: solver.into(),
-        message,
-    };
+    let fail = ReferenceError::python(SCRIPT, scene_label, "diffrax", solver);
     let text: Result<String, String> = Python::attach(|py| {
         let m = import(py, "vesicle_ref.sde").map_err(|(what, e)| describe(py, &what, e))?;
         let result = m
@@ -114,7 +108,7 @@ pub fn solve_sde_path(
             .map_err(|e| describe(py, "solve_sde_path()", e))?;
         to_json(py, result)
     });
-    let path: SdePath = serde_json::from_str(&text.map_err(fail)?)
+    let path: SdePath = serde_json::from_str(&text.map_err(&fail)?)
         .map_err(|e| fail(format!("unexpected result shape: {e}")))?;
     let n = increments.len() + 1;
     if path.t.len() != n || path.theta.len() != n || path.steps != increments.len() {
