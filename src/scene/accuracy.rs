@@ -46,6 +46,19 @@ pub struct Accuracy {
     pub warnings: Vec<String>,
 }
 
+impl Accuracy {
+    /// No check was run (the caller skipped it): no estimate, no warning.
+    pub fn not_run() -> Self {
+        Self {
+            check: "not run: the result's error is not estimated".into(),
+            theta_error: None,
+            alpha_error: None,
+            upper_bound: false,
+            warnings: Vec::new(),
+        }
+    }
+}
+
 /// The integrator of the check run, what it is, and the factor from the difference of the
 /// two runs to the error estimate of the first; `true` when it is an upper bound.
 pub fn check_method(method: &Method) -> (Method, String, f64, bool) {

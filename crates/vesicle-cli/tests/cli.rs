@@ -562,3 +562,22 @@ fn a_sweep_plot_stays_out_of_the_dataset() {
         );
     }
 }
+
+/// `run --no-check` writes the same trajectory without the accuracy check's estimate, and
+/// refuses `--strict` (whose warnings come from that check).
+#[test]
+fn run_without_the_accuracy_check() {
+    let scene = scenes()[0].clone();
+    let s = scene.to_str().unwrap();
+    let checked = json(&vesicle(&["run", s]));
+    let unchecked = json(&vesicle(&["run", s, "--no-check"]));
+    assert_eq!(checked["theta"], unchecked["theta"]);
+    assert_eq!(checked["alpha"], unchecked["alpha"]);
+    assert!(checked["accuracy"]["theta_error"].is_number());
+    assert!(unchecked["accuracy"]["theta_error"].is_null());
+    assert!(unchecked["accuracy"]["check"]
+        .as_str()
+        .is_some_and(|c| c.starts_with("not run")));
+    let both = vesicle(&["run", s, "--no-check", "--strict"]);
+    assert_eq!(both.status.code(), Some(2));
+}

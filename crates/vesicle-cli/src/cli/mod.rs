@@ -50,6 +50,11 @@ enum Command {
         /// estimated global error exceeds 1e-2 rad of theta or 1 % of alpha.
         #[arg(long)]
         strict: bool,
+        /// Skip the accuracy check (the same run at dt/2 or rtol/10, which costs 2-3x the run
+        /// itself): the document's `accuracy` then says it was not run and gives no error
+        /// estimate. Not with --strict, whose warnings come from that check.
+        #[arg(long, conflicts_with = "strict")]
+        no_check: bool,
     },
     /// Steady shear: phase (TT/TB/SW) and the TT fixed point.
     Steady {
@@ -516,11 +521,12 @@ fn dispatch(command: Command, limit: f64) -> Result<(), Failure> {
             overrides,
             out,
             strict,
+            no_check,
         } => {
             output::check_out(out.as_deref())?;
             let scene = overrides.scene(&scene)?;
             // The run and its accuracy check (the same run at dt/2 or rtol/10).
-            accuracy::check_work(&scene, limit, true)?;
+            accuracy::check_work(&scene, limit, !no_check)?;
             let end = scene.times().last().copied().unwrap_or(0.0);
             let traj = vesicle_harness::progress::clocked(end, "run", |clock| {
                 scene.run_clocked(scene.method(), clock)
@@ -533,9 +539,13 @@ fn dispatch(command: Command, limit: f64) -> Result<(), Failure> {
                 }
                 f
             })?;
-            let acc = vesicle_harness::progress::clocked(end, "accuracy check", |clock| {
-                accuracy::estimate_with(&scene, &traj, |m| scene.run_clocked(m, clock))
-            });
+            let acc = if no_check {
+                accuracy::Accuracy::not_run()
+            } else {
+                vesicle_harness::progress::clocked(end, "accuracy check", |clock| {
+                    accuracy::estimate_with(&scene, &traj, |m| scene.run_clocked(m, clock))
+                })
+            };
             for w in &acc.warnings {
                 vesicle_harness::output::note(&format!("warning: {w}"));
             }
