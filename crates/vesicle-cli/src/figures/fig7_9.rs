@@ -5,7 +5,7 @@ use super::{fx, model, rest_starts, trace, Claim, FigureOutput};
 use std::f64::consts::PI;
 use vesicle_ks::analysis::attractors::{find_attractors, AttractorOptions, ConvergenceOptions};
 use vesicle_ks::analysis::bifurcation::{cycle_options, follow_cycle};
-use vesicle_ks::analysis::continuation::ContinuationOptions;
+use vesicle_ks::analysis::continuation::{BifurcationKind, ContinuationOptions, Event};
 use vesicle_ks::analysis::default_method;
 use vesicle_ks::analysis::fixed_points::{newton, NewtonOptions};
 use vesicle_ks::analysis::fold::alpha_bounds;
@@ -541,15 +541,22 @@ fn sw_transitions_claim<I: Integrator + Sync>(
             let (lo, hi) = (fa.min(fb), fa.max(fb));
             match branch.first_destabilising() {
                 Some(e) if (lo..=hi).contains(&e.parameter()) => {
-                    StepEnd::Ends(e.parameter(), super::event_kind(e))
+                    // event_kind calls both "pitchfork"; here they are counted apart
+                    let kind = match e {
+                        Event::Bifurcation(b) if b.kind == BifurcationKind::BranchPoint => {
+                            "branch point"
+                        }
+                        _ => super::event_kind(e),
+                    };
+                    StepEnd::Ends(e.parameter(), kind)
                 }
                 _ => StepEnd::Stable,
             }
         })
         .collect();
     let mut located: Vec<String> = Vec::new();
-    let (mut folds, mut hopf, mut pitchforks, mut doublings, mut other, mut stable) =
-        (0, 0, 0, 0, 0, 0);
+    let (mut folds, mut hopf, mut pitchforks, mut branch_points, mut doublings) = (0, 0, 0, 0, 0);
+    let (mut other, mut stable) = (0, 0);
     let mut skipped: std::collections::BTreeMap<&str, usize> = Default::default();
     for ((sweep, ..), end) in steps.iter().zip(&ends) {
         match end {
@@ -560,6 +567,7 @@ fn sw_transitions_claim<I: Integrator + Sync>(
                     "fold" => folds += 1,
                     "Neimark-Sacker" => hopf += 1,
                     "pitchfork" => pitchforks += 1,
+                    "branch point" => branch_points += 1,
                     "period doubling" => doublings += 1,
                     _ => other += 1,
                 }
@@ -571,16 +579,16 @@ fn sw_transitions_claim<I: Integrator + Sync>(
         "Sec. V / Fig. 4c: at (10, 6) the domains of multiple limit cycles appear or disappear via saddle-node and Hopf bifurcations",
         "saddle-node and Hopf",
         format!(
-            "{} cycle ends located: {folds} folds (saddle-node), {hopf} Neimark-Sacker (Hopf of the cycle), {pitchforks} symmetry-breaking pitchforks, {doublings} period doublings, {other} other",
-            folds + hopf + pitchforks + doublings + other
+            "{} cycle ends located: {folds} folds (saddle-node), {hopf} Neimark-Sacker (Hopf of the cycle), {pitchforks} symmetry-breaking pitchforks, {branch_points} branch points, {doublings} period doublings, {other} other",
+            folds + hopf + pitchforks + branch_points + doublings + other
         ),
         "gamma_0 = 10, eta = 6, the sweeps of Fig. 8a-b (80 log-spaced f, 0.005..0.3)",
-        folds > 0 && hopf > 0 && pitchforks + doublings + other == 0,
+        folds > 0 && hopf > 0 && pitchforks + branch_points + doublings + other == 0,
         format!(
-            "every converged period-1 cycle of both sweeps, refined by Newton, followed over one grid step in the sweep's direction by pseudo-arclength continuation in ln f to its first destabilising event (type from the multipliers of P, or of Q for a symmetric cycle). Ends: {}. {stable} steps stay stable; skipped: {}. agree = at least one fold and one Neimark-Sacker, and no end of another type. Read by the multipliers of P alone, a symmetry-breaking pitchfork is also a multiplier through +1 like a saddle-node, so that reading counts {} saddle-nodes, {hopf} Hopf and {doublings} period doublings (a multiplier through -1), which neither reading calls a saddle-node or Hopf bifurcation",
+            "every converged period-1 cycle of both sweeps, refined by Newton, followed over one grid step in the sweep's direction by pseudo-arclength continuation in ln f to its first destabilising event (type from the multipliers of P, or of Q for a symmetric cycle). Ends: {}. {stable} steps stay stable; skipped: {}. agree = at least one fold and one Neimark-Sacker, and no end of another type (a symmetry-breaking pitchfork: a multiplier of Q through -1; a branch point: a multiplier of P through +1 where the branch does not turn). Read by the multipliers of P alone, both are a multiplier through +1 like a saddle-node, so that reading counts {} saddle-nodes, {hopf} Hopf and {doublings} period doublings (a multiplier through -1), which neither reading calls a saddle-node or Hopf bifurcation",
             if located.is_empty() { "none".to_string() } else { located.join("; ") },
             skipped.iter().map(|(k, v)| format!("{v} ({k})")).collect::<Vec<_>>().join(", "),
-            folds + pitchforks
+            folds + pitchforks + branch_points
         ),
     )
 }
