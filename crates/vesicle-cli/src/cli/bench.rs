@@ -47,7 +47,6 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
     let mut rows: Vec<Row> = Vec::new();
     let mut names = Vec::new();
     let mut overheads = Vec::new();
-    let mut costs: Vec<(String, f64)> = Vec::new();
     let files = bench::scene_files(opts.quick).map_err(Failure::io)?;
     let ours = bench::our_methods(&ladder);
     let peer_names = peers::peer_names().map_err(ref_err)?;
@@ -91,10 +90,6 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
                 pb.inc(1);
             }
         }
-        // The time-budget table's limit: one RHS on the stage states of a dop853 rtol 1e-9 run.
-        let dop853 = Method::Explicit(Explicit::new(Pair::Dop853, 1e-9, 1e-11));
-        let cost = bench::rhs_cost(&scene, &dop853).map_err(|e| Failure::io(e.to_string()))?;
-        costs.push((name.clone(), cost.chained));
         names.push(name);
     }
     pb.finish_and_clear();
@@ -164,8 +159,14 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
     )?;
     let mut md = format!("# Work-precision benchmark{}\n\nMachine: {}\n\nLoad average (1, 5, 15 min) before the run: {load_before}; after: {load_after}.\n\nError: max of |alpha - ref|, |theta - ref| over the 200 evenly spaced samples and the stroboscopic points t = n/f (reference: SciPy DOP853 at rtol 1e-13, checked against diffrax Dopri8). Time: median of {min} timed runs after a warm-up, with the min-max band (ours: {min} to 25 runs within {rep} s); a peer's repeats stop once they have taken {rep} s, so its slowest configurations have fewer than {min} (the repeats column says how many; this cap keeps the full run within ~40 min). `time / ours` > 1 means ours is faster, and a ratio is a tie when the two bands overlap. A configuration whose warm-up run exceeds {limit} s is a row saying so (not repeated), and the run goes on.\n", if opts.quick { " (quick)" } else { "" }, machine["description"].as_str().unwrap_or("?"), min = bench::MIN_REPEATS, rep = budget.repeats_s);
     md += &bench::summary(&rows, &names);
-    for (scene, cost) in costs.iter().filter(|(n, _)| n == "tt") {
-        md += &bench::time_budget(&rows, scene, 1e-9, *cost);
+    // The time-budget table's limit: one RHS on the stage states of the TT scene's dop853
+    // rtol 1e-9 run (a rung of both ladders), measured once for its overhead row above.
+    match overheads
+        .iter()
+        .find(|o| o.scene == "tt" && o.solver == "dop853" && o.rtol == Some(1e-9))
+    {
+        Some(o) => md += &bench::time_budget(&rows, "tt", 1e-9, o.cost.chained),
+        None => md += "\n## Where the time goes: tt at error 1e-9\n\nNot computed: the TT scene's dop853 rtol 1e-9 run, whose stage states give the RHS cost, failed or was not timed.\n",
     }
     md += "\n## Overhead of our explicit methods and diffsol's tsit45 (minimum wall time / (RHS evaluations x one RHS on the run's own stage states))\n\n";
     md += &overhead::table(&overheads);

@@ -458,17 +458,7 @@ fn bench_overhead(out: &std::path::Path) -> Result<(), Failure> {
     };
     let r = overhead::run(&scenes, &vesicle_ks::integrate::Ladder::BENCH, budget)
         .map_err(Failure::io)?;
-    let md = r.markdown();
-    output::write_stdout(&md)?;
-    std::fs::create_dir_all(out)
-        .map_err(|e| Failure::io(format!("cannot create {}: {e}", out.display())))?;
-    output::write_file(&out.join("overhead.md"), md.as_bytes())?;
-    output::write_file(
-        &out.join("overhead.json"),
-        serde_json::to_string_pretty(&r)
-            .unwrap_or_default()
-            .as_bytes(),
-    )
+    write_report(out, "overhead", &r.markdown(), &r)
 }
 
 /// `vesicle bench noise`: runs [`vesicle_harness::bench::noise::run`], prints the Markdown and
@@ -484,14 +474,23 @@ fn bench_noise(trajectories: usize, periods: usize, out: &std::path::Path) -> Re
         periods,
     })
     .map_err(Failure::io)?;
-    let md = r.markdown();
-    output::write_stdout(&md)?;
+    write_report(out, "noise", &r.markdown(), &r)
+}
+
+/// A bench report: prints `md`, and writes `STEM.md` and `STEM.json` (`report`) into `out`.
+fn write_report(
+    out: &std::path::Path,
+    stem: &str,
+    md: &str,
+    report: &impl serde::Serialize,
+) -> Result<(), Failure> {
+    output::write_stdout(md)?;
     std::fs::create_dir_all(out)
         .map_err(|e| Failure::io(format!("cannot create {}: {e}", out.display())))?;
-    output::write_file(&out.join("noise.md"), md.as_bytes())?;
+    output::write_file(&out.join(format!("{stem}.md")), md.as_bytes())?;
     output::write_file(
-        &out.join("noise.json"),
-        serde_json::to_string_pretty(&r)
+        &out.join(format!("{stem}.json")),
+        serde_json::to_string_pretty(report)
             .unwrap_or_default()
             .as_bytes(),
     )
