@@ -18,7 +18,7 @@
 use super::strobe::{eigenvalues, reduce_theta_over_pi, state_distance, StroboscopicMap};
 use crate::error::IntegrateError;
 use crate::integrate::Integrator;
-use crate::model::{ShearProtocol, VectorField};
+use crate::model::{LaneField, ShearProtocol, VectorField};
 use crate::parallel::*;
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -94,48 +94,116 @@ pub fn converge<const N: usize, M: VectorField<N>, I: Integrator>(
     y0: [f64; N],
     opts: &ConvergenceOptions,
 ) -> Outcome<N> {
-    let ti = map.theta_idx;
     let mut ys: Vec<[f64; N]> = vec![y0];
-    while ys.len() - 1 < opts.max_periods {
-        let chunk = opts.chunk.max(1).min(opts.max_periods - (ys.len() - 1));
+    loop {
+        let Some(chunk) = next_chunk(&ys, opts) else {
+            return unconverged(&ys);
+        };
         let last = *ys.last().expect("non-empty");
-        match map.iterate(last, chunk) {
-            Ok(more) => ys.extend_from_slice(&more[1..]),
-            Err(e) => {
-                return Outcome::Failed {
-                    reason: failure_reason(&e),
-                }
-            }
+        if let Some(outcome) = advance(&mut ys, map.iterate(last, chunk), map.theta_idx, opts) {
+            return outcome;
         }
-        let n = ys.len() - 1;
-        for p in 1..=opts.max_cycle {
-            if n < 3 * p + 1 {
-                break;
+    }
+}
+
+/// [`converge`] from each of `starts`, in order, bit for bit the same: the starts not yet
+/// converged advance together, one chunk at a time, through
+/// [`StroboscopicMap::iterate_many`] (lane batches for our explicit pairs, on the thread
+/// pool); `tick` is called as each start ends.
+pub fn converge_many<const N: usize, M: LaneField<N>, I: Integrator>(
+    map: &StroboscopicMap<'_, N, M, I>,
+    starts: &[[f64; N]],
+    opts: &ConvergenceOptions,
+    tick: &(dyn Fn() + Sync),
+) -> Vec<Outcome<N>> {
+    let mut ys: Vec<Vec<[f64; N]>> = starts.iter().map(|y0| vec![*y0]).collect();
+    let mut outcomes: Vec<Option<Outcome<N>>> = vec![None; starts.len()];
+    loop {
+        let open: Vec<usize> = (0..starts.len())
+            .filter(|&i| outcomes[i].is_none())
+            .collect();
+        // Every open start has taken the same chunks, so they all take the same next one.
+        let Some(&first) = open.first() else { break };
+        let Some(chunk) = next_chunk(&ys[first], opts) else {
+            for &i in &open {
+                outcomes[i] = Some(unconverged(&ys[i]));
+                tick();
             }
-            let ok = (0..2).all(|back| {
-                let j = n - back;
-                let e1 = state_distance(&ys[j], &ys[j - p], ti);
-                let e0 = state_distance(&ys[j - p], &ys[j - 2 * p], ti);
-                if e1 < opts.stationary {
-                    return true;
-                }
-                let r = if e0 > 0.0 { e1 / e0 } else { f64::INFINITY };
-                r < 1.0 && e1 * r / (1.0 - r) < opts.tol
-            });
-            if ok {
-                let winding = ((ys[n][ti] - ys[n - p][ti]) / PI).round() as i64;
-                return Outcome::Converged(MapCycle {
-                    points: ys[n + 1 - p..=n].to_vec(),
-                    period: p,
-                    winding,
-                    periods_used: n,
-                });
+            break;
+        };
+        let lasts: Vec<[f64; N]> = open
+            .iter()
+            .map(|&i| *ys[i].last().expect("non-empty"))
+            .collect();
+        for (&i, more) in open.iter().zip(map.iterate_many(&lasts, chunk)) {
+            outcomes[i] = advance(&mut ys[i], more, map.theta_idx, opts);
+            if outcomes[i].is_some() {
+                tick();
             }
         }
     }
+    outcomes
+        .into_iter()
+        .map(|o| o.expect("the loop ends every start"))
+        .collect()
+}
+
+/// The number of periods of the next chunk, `None` once `max_periods` are integrated.
+fn next_chunk<const N: usize>(ys: &[[f64; N]], opts: &ConvergenceOptions) -> Option<usize> {
+    let done = ys.len() - 1;
+    (done < opts.max_periods).then(|| opts.chunk.max(1).min(opts.max_periods - done))
+}
+
+/// The outcome of a start that reached `max_periods` without converging.
+fn unconverged<const N: usize>(ys: &[[f64; N]]) -> Outcome<N> {
     Outcome::Unconverged {
         last: *ys.last().expect("non-empty"),
     }
+}
+
+/// Appends a chunk's samples `more` (the chunk's start first) to `ys` and tests for a cycle of
+/// period `1..=max_cycle` (module docs): `Some(outcome)` once the start has ended (converged
+/// or failed).
+fn advance<const N: usize>(
+    ys: &mut Vec<[f64; N]>,
+    more: Result<Vec<[f64; N]>, IntegrateError>,
+    ti: usize,
+    opts: &ConvergenceOptions,
+) -> Option<Outcome<N>> {
+    match more {
+        Ok(more) => ys.extend_from_slice(&more[1..]),
+        Err(e) => {
+            return Some(Outcome::Failed {
+                reason: failure_reason(&e),
+            })
+        }
+    }
+    let n = ys.len() - 1;
+    for p in 1..=opts.max_cycle {
+        if n < 3 * p + 1 {
+            break;
+        }
+        let ok = (0..2).all(|back| {
+            let j = n - back;
+            let e1 = state_distance(&ys[j], &ys[j - p], ti);
+            let e0 = state_distance(&ys[j - p], &ys[j - 2 * p], ti);
+            if e1 < opts.stationary {
+                return true;
+            }
+            let r = if e0 > 0.0 { e1 / e0 } else { f64::INFINITY };
+            r < 1.0 && e1 * r / (1.0 - r) < opts.tol
+        });
+        if ok {
+            let winding = ((ys[n][ti] - ys[n - p][ti]) / PI).round() as i64;
+            return Some(Outcome::Converged(MapCycle {
+                points: ys[n + 1 - p..=n].to_vec(),
+                period: p,
+                winding,
+                periods_used: n,
+            }));
+        }
+    }
+    None
 }
 
 /// A short machine-readable reason for a failed trajectory.
@@ -356,23 +424,18 @@ pub fn initial_angles(n: usize) -> Vec<f64> {
 }
 
 /// Finds the attractors reached from `initial` (pairs of `theta_int/pi` and state) and their
-/// basins. Runs in parallel (rayon); the result does not depend on the thread count (each
-/// initial condition is independent and results are collected in index order).
-pub fn find_attractors<const N: usize, M: VectorField<N>, I: Integrator>(
+/// basins. The starts converge together ([`converge_many`]: lane batches for our explicit
+/// pairs, in parallel); the result does not depend on the thread or lane count (each initial
+/// condition is independent and results are collected in index order).
+pub fn find_attractors<const N: usize, M: LaneField<N>, I: Integrator>(
     map: &StroboscopicMap<'_, N, M, I>,
     shear: &ShearProtocol,
     initial: &[(f64, [f64; N])],
     opts: &AttractorOptions,
     tick: &(dyn Fn() + Sync),
 ) -> AttractorTable {
-    let outcomes: Vec<Outcome<N>> = initial
-        .par_iter()
-        .map(|(_, y0)| {
-            let o = converge(map, *y0, &opts.convergence);
-            tick();
-            o
-        })
-        .collect();
+    let starts: Vec<[f64; N]> = initial.iter().map(|(_, y0)| *y0).collect();
+    let outcomes = converge_many(map, &starts, &opts.convergence, tick);
     cluster(map, shear, initial, &outcomes, opts)
 }
 

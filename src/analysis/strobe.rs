@@ -36,7 +36,7 @@
 use super::error::AnalysisError;
 use crate::error::IntegrateError;
 use crate::integrate::{Integrator, Samples};
-use crate::model::{DomainViolation, ShearProtocol, VectorField};
+use crate::model::{DomainViolation, LaneField, ShearProtocol, VectorField};
 use nalgebra::Matrix2;
 use std::f64::consts::PI;
 
@@ -76,6 +76,34 @@ pub fn state_distance<const N: usize>(a: &[f64; N], b: &[f64; N], theta_idx: usi
             }
         })
         .fold(0.0, f64::max)
+}
+
+impl<const N: usize, M: LaneField<N>, I: Integrator> StroboscopicMap<'_, N, M, I> {
+    /// [`StroboscopicMap::iterate`] from each of `starts`, in order, bit for bit the same
+    /// ([`Integrator::integrate_many`]: lane batches for our explicit pairs).
+    pub fn iterate_many(
+        &self,
+        starts: &[[f64; N]],
+        periods: usize,
+    ) -> Vec<Result<Vec<[f64; N]>, IntegrateError>> {
+        if periods == 0 {
+            return starts.iter().map(|y0| Ok(vec![*y0])).collect();
+        }
+        let stops: Vec<f64> = (1..=periods).map(|n| n as f64 * self.period).collect();
+        self.method
+            .integrate_many(self.model, 0.0, starts, &stops)
+            .into_iter()
+            .zip(starts)
+            .map(|(sol, y0)| {
+                sol.map(|sol| {
+                    let mut out = Vec::with_capacity(periods + 1);
+                    out.push(*y0);
+                    out.extend(sol.y);
+                    out
+                })
+            })
+            .collect()
+    }
 }
 
 /// The stroboscopic map of one model under periodic shear (or its `m`-th iterate, see

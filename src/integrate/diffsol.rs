@@ -21,7 +21,7 @@
 //! checked after every step) ends it with [`IntegrateError::DomainExit`].
 
 use super::{
-    check_stops, check_tolerances, Integrator, Kind, MethodInfo, Solution, Stats, DEFAULT_MAX_STEPS,
+    check_start, check_tolerances, Integrator, Kind, MethodInfo, Solution, Stats, DEFAULT_MAX_STEPS,
 };
 use crate::error::IntegrateError;
 use crate::model::VectorField;
@@ -180,14 +180,7 @@ impl Integrator for Diffsol {
         stops: &[f64],
     ) -> Result<Solution<N>, IntegrateError> {
         check_tolerances(self.rtol, self.atol)?;
-        check_stops(t0, stops)?;
-        if let Some(reason) = model.domain_violation(&y0) {
-            return Err(IntegrateError::DomainExit {
-                t: t0,
-                state: y0.to_vec(),
-                reason,
-            });
-        }
+        check_start(model, t0, &y0, stops)?;
         let rhs = |x: &[f64], _p: &[f64], t: f64, out: &mut [f64]| {
             let y: [f64; N] = std::array::from_fn(|i| x[i]);
             if model.domain_violation(&y).is_some() {

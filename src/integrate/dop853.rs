@@ -33,8 +33,9 @@
 #![allow(clippy::excessive_precision)]
 
 use super::dense::Segment;
-use super::explicit::{Attempt, EmbeddedPair, Stages};
+use super::explicit::{EmbeddedPair, Stages, Trial};
 use super::{Kind, MethodInfo};
+use crate::model::lanes::{FieldOn, Real};
 use crate::model::VectorField;
 
 /// Registry entry.
@@ -448,66 +449,73 @@ impl EmbeddedPair for Dop853 {
     }
 
     #[inline(always)]
-    fn attempt<const N: usize, M: VectorField<N>>(
+    fn trial<T: Real, const N: usize, M: FieldOn<T, N>>(
         model: &M,
-        t: f64,
-        y: &[f64; N],
-        f0: &[f64; N],
-        h: f64,
+        t: T,
+        y: &[T; N],
+        f0: &[T; N],
+        h: T,
         rtol: f64,
         atol: f64,
-        k: &mut Stages<N>,
-    ) -> Attempt<N> {
+        k: &mut Stages<N, T>,
+    ) -> Trial<T, N> {
         k[0] = *f0;
+        let mut outside = T::none();
         for i in 1..12 {
             let mut yi = *y;
             for (j, kj) in k.iter().enumerate().take(i) {
                 let a = A[i][j];
                 if a != 0.0 {
                     for n in 0..N {
-                        yi[n] += h * a * kj[n];
+                        yi[n] = yi[n] + h * T::from(a) * kj[n];
                     }
                 }
             }
-            if model.domain_violation(&yi).is_some() {
-                return Attempt::OutOfDomain;
+            outside = T::either(outside, model.outside(&yi));
+            if T::all(outside) {
+                return Trial::outside(outside);
             }
-            k[i] = model.rhs(t + C[i] * h, &yi);
+            k[i] = model.eval(t + T::from(C[i]) * h, &Trial::guard(outside, y, &yi));
         }
+        let zero = T::from(0.0);
         let mut y_new = *y;
-        let mut e5 = [0.0; N];
-        let mut e3 = [0.0; N];
+        let mut e5 = [zero; N];
+        let mut e3 = [zero; N];
         for (i, ki) in k.iter().enumerate().take(12) {
             for n in 0..N {
-                y_new[n] += h * B[i] * ki[n];
-                e5[n] += E5[i] * ki[n];
-                e3[n] += B[i] * ki[n];
+                y_new[n] = y_new[n] + h * T::from(B[i]) * ki[n];
+                e5[n] = e5[n] + T::from(E5[i]) * ki[n];
+                e3[n] = e3[n] + T::from(B[i]) * ki[n];
             }
         }
         for &(i, w) in &BHH {
             for n in 0..N {
-                e3[n] -= w * k[i][n];
+                e3[n] = e3[n] - T::from(w) * k[i][n];
             }
         }
-        if model.domain_violation(&y_new).is_some() {
-            return Attempt::OutOfDomain;
+        outside = T::either(outside, model.outside(&y_new));
+        if T::all(outside) {
+            return Trial::outside(outside);
         }
-        let f_new = model.rhs(t + h, &y_new);
-        let (mut s5, mut s3) = (0.0, 0.0);
+        let f_new = model.eval(t + h, &Trial::guard(outside, y, &y_new));
+        let (mut s5, mut s3) = (zero, zero);
         for n in 0..N {
-            let sk = atol + rtol * y[n].abs().max(y_new[n].abs());
-            s5 += (e5[n] / sk) * (e5[n] / sk);
-            s3 += (e3[n] / sk) * (e3[n] / sk);
+            let sk = T::from(atol) + T::from(rtol) * y[n].abs().max(y_new[n].abs());
+            s5 = s5 + (e5[n] / sk) * (e5[n] / sk);
+            s3 = s3 + (e3[n] / sk) * (e3[n] / sk);
         }
-        let err = if s5 == 0.0 && s3 == 0.0 {
-            0.0
-        } else {
-            h.abs() * s5 / ((s5 + 0.01 * s3) * N as f64).sqrt()
-        };
-        Attempt::Done {
+        let err = T::map3(h, s5, s3, |h, s5, s3| {
+            if s5 == 0.0 && s3 == 0.0 {
+                0.0
+            } else {
+                h.abs() * s5 / ((s5 + 0.01 * s3) * N as f64).sqrt()
+            }
+        });
+        Trial {
             y: y_new,
             f: f_new,
             err,
+            outside,
         }
     }
 }

@@ -15,16 +15,59 @@
 use super::controller::{ControlState, Controller};
 use super::dense::{DenseBuilder, DenseSolution, Segment};
 use super::events::Event;
-use super::{check_stops, Solution, Stats};
+use super::{check_start, Solution, Stats};
 use crate::error::IntegrateError;
+use crate::model::lanes::{FieldOn, Real};
 use crate::model::VectorField;
 use std::ops::ControlFlow;
 use std::time::Instant;
 
 /// Most stages of any pair (DOP853 with its three dense-output stages: 16).
 pub const MAX_STAGES: usize = 16;
-/// The stage buffer of one step, owned by the solve loop (no allocation per step).
-pub type Stages<const N: usize> = [[f64; N]; MAX_STAGES];
+/// The stage buffer of one step, owned by the solve loop (no allocation per step); `T` is
+/// `f64`, or [`crate::model::Lanes`] in the batch kernel.
+pub type Stages<const N: usize, T = f64> = [[T; N]; MAX_STAGES];
+
+/// One attempted step on a value type `T` ([`Real`]: one state, or a group of lanes, each lane
+/// its own `t`, `h` and state), from [`EmbeddedPair::trial`].
+#[derive(Debug, Clone, Copy)]
+pub struct Trial<T: Real, const N: usize> {
+    /// The propagated solution at `t + h`.
+    pub y: [T; N],
+    /// `v(t + h, y)` (first stage of the next step, FSAL).
+    pub f: [T; N],
+    /// Scaled error norm (accept when `<= 1`).
+    pub err: T,
+    /// The lanes in which a stage (or the new state) left the domain: their other fields mean
+    /// nothing. Once every lane is outside, the step stops there.
+    pub outside: T::Mask,
+}
+
+impl<T: Real, const N: usize> Trial<T, N> {
+    /// The trial of a step whose every lane left the domain.
+    #[inline(always)]
+    pub fn outside(outside: T::Mask) -> Self {
+        let zero = T::from(0.0);
+        Self {
+            y: [zero; N],
+            f: [zero; N],
+            err: zero,
+            outside,
+        }
+    }
+
+    /// The stage state `yi` to evaluate: in a lane already outside the domain its start state
+    /// `y` instead (so the model is never evaluated outside its domain; that lane's result is
+    /// discarded anyway). On one `f64` this is always `yi` (a step outside has returned).
+    #[inline(always)]
+    pub fn guard(outside: T::Mask, y: &[T; N], yi: &[T; N]) -> [T; N] {
+        let mut out = *yi;
+        for n in 0..N {
+            out[n] = T::select(outside, y[n], yi[n]);
+        }
+        out
+    }
+}
 
 /// The result of one attempted step.
 pub enum Attempt<const N: usize> {
@@ -54,8 +97,24 @@ pub trait EmbeddedPair: Sync {
     /// Extra RHS evaluations of the continuous extension per accepted step.
     const DENSE_EVALS: u64 = 0;
     /// Attempts a step of size `h` from `(t, y)` with `f0 = v(t, y)`, error scaled by
-    /// `atol + rtol max(|y|, |y_new|)`; the stages are left in `k`.
+    /// `atol + rtol max(|y|, |y_new|)`; the stages are left in `k`. Written once for one state
+    /// (`T = f64`) and for a group of lanes (`T = Lanes`, each lane with its own `t`, `h`, `y`),
+    /// lane-wise in the same operations, so each lane gets the bits of the scalar step.
     #[allow(clippy::too_many_arguments)]
+    fn trial<T: Real, const N: usize, M: FieldOn<T, N>>(
+        model: &M,
+        t: T,
+        y: &[T; N],
+        f0: &[T; N],
+        h: T,
+        rtol: f64,
+        atol: f64,
+        k: &mut Stages<N, T>,
+    ) -> Trial<T, N>;
+
+    /// [`EmbeddedPair::trial`] on one state.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     fn attempt<const N: usize, M: VectorField<N>>(
         model: &M,
         t: f64,
@@ -65,7 +124,18 @@ pub trait EmbeddedPair: Sync {
         rtol: f64,
         atol: f64,
         k: &mut Stages<N>,
-    ) -> Attempt<N>;
+    ) -> Attempt<N> {
+        let r = Self::trial::<f64, N, M>(model, t, y, f0, h, rtol, atol, k);
+        if r.outside {
+            Attempt::OutOfDomain
+        } else {
+            Attempt::Done {
+                y: r.y,
+                f: r.f,
+                err: r.err,
+            }
+        }
+    }
     /// The dense output of the step just accepted from `(t, y)` to `(t + h, y1)` with
     /// `f1 = v(t + h, y1)` and the step's stages in `k`; `None` if an extra stage would leave
     /// the model's domain (the loop then rejects the step and halves it). Default: the cubic
@@ -119,60 +189,65 @@ pub const fn sparse_row<const S: usize>(entries: &[(usize, f64)]) -> [f64; S] {
 }
 
 impl<const S: usize> Tableau<S> {
-    /// One attempted step (see the type's equations); the stages are left in `k[..S]`. Called
-    /// on a `const` tableau and inlined, so the zero coefficients are folded away.
+    /// One attempted step (see the type's equations) on one state or a group of lanes
+    /// ([`EmbeddedPair::trial`]); the stages are left in `k[..S]`. Called on a `const` tableau
+    /// and inlined, so the zero coefficients are folded away.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    pub fn attempt<const N: usize, M: VectorField<N>>(
+    pub fn trial<T: Real, const N: usize, M: FieldOn<T, N>>(
         &self,
         model: &M,
-        t: f64,
-        y: &[f64; N],
-        f0: &[f64; N],
-        h: f64,
+        t: T,
+        y: &[T; N],
+        f0: &[T; N],
+        h: T,
         rtol: f64,
         atol: f64,
-        k: &mut Stages<N>,
-    ) -> Attempt<N> {
+        k: &mut Stages<N, T>,
+    ) -> Trial<T, N> {
         k[0] = *f0;
+        let mut outside = T::none();
         for i in 1..S {
             let mut yi = *y;
             for (kj, &a) in k.iter().zip(&self.a[i]).take(i) {
                 if a != 0.0 {
                     for n in 0..N {
-                        yi[n] += h * a * kj[n];
+                        yi[n] = yi[n] + h * T::from(a) * kj[n];
                     }
                 }
             }
-            if model.domain_violation(&yi).is_some() {
-                return Attempt::OutOfDomain;
+            outside = T::either(outside, model.outside(&yi));
+            if T::all(outside) {
+                return Trial::outside(outside);
             }
-            k[i] = model.rhs(t + self.c[i] * h, &yi);
+            k[i] = model.eval(t + T::from(self.c[i]) * h, &Trial::guard(outside, y, &yi));
         }
         let mut y_new = *y;
-        let mut e = [0.0; N];
+        let mut e = [T::from(0.0); N];
         for (ki, (&b, &w)) in k.iter().zip(self.b.iter().zip(&self.e)) {
             for n in 0..N {
                 if b != 0.0 {
-                    y_new[n] += h * b * ki[n];
+                    y_new[n] = y_new[n] + h * T::from(b) * ki[n];
                 }
                 if w != 0.0 {
-                    e[n] += h * w * ki[n];
+                    e[n] = e[n] + h * T::from(w) * ki[n];
                 }
             }
         }
-        if model.domain_violation(&y_new).is_some() {
-            return Attempt::OutOfDomain;
+        outside = T::either(outside, model.outside(&y_new));
+        if T::all(outside) {
+            return Trial::outside(outside);
         }
-        let mut s = 0.0;
+        let mut s = T::from(0.0);
         for n in 0..N {
-            let sk = atol + rtol * y[n].abs().max(y_new[n].abs());
-            s += (e[n] / sk) * (e[n] / sk);
+            let sk = T::from(atol) + T::from(rtol) * y[n].abs().max(y_new[n].abs());
+            s = s + (e[n] / sk) * (e[n] / sk);
         }
-        Attempt::Done {
+        Trial {
+            f: model.eval(t + h, &Trial::guard(outside, y, &y_new)),
             y: y_new,
-            f: model.rhs(t + h, &y_new),
-            err: (s / N as f64).sqrt(),
+            err: (s / T::from(N as f64)).sqrt(),
+            outside,
         }
     }
 
@@ -247,17 +322,21 @@ macro_rules! tableau_pair {
             const EVALS_PER_STEP: u64 = $e;
 
             #[inline(always)]
-            fn attempt<const N: usize, M: $crate::model::VectorField<N>>(
+            fn trial<
+                T: $crate::model::lanes::Real,
+                const N: usize,
+                M: $crate::model::lanes::FieldOn<T, N>,
+            >(
                 model: &M,
-                t: f64,
-                y: &[f64; N],
-                f0: &[f64; N],
-                h: f64,
+                t: T,
+                y: &[T; N],
+                f0: &[T; N],
+                h: T,
                 rtol: f64,
                 atol: f64,
-                k: &mut $crate::integrate::explicit::Stages<N>,
-            ) -> $crate::integrate::explicit::Attempt<N> {
-                $tableau.attempt(model, t, y, f0, h, rtol, atol, k)
+                k: &mut $crate::integrate::explicit::Stages<N, T>,
+            ) -> $crate::integrate::explicit::Trial<T, N> {
+                $tableau.trial(model, t, y, f0, h, rtol, atol, k)
             }
         }
     };
@@ -339,6 +418,166 @@ enum Hook {
     Stop,
 }
 
+/// One trajectory of the adaptive loop, advanced one attempted step at a time by
+/// [`drive`] (one trajectory) and by the batch kernel ([`super::batch`], a trajectory per
+/// lane): both take exactly the same decisions, so a trajectory's steps and bits do not depend
+/// on which of them runs it.
+pub(crate) struct Run<'s, const N: usize> {
+    stops: &'s [f64],
+    /// Index of the next stop to reach.
+    next: usize,
+    max_steps: u64,
+    t_end: f64,
+    /// The current time, state and `v(t, y)`.
+    pub(crate) t: f64,
+    pub(crate) y: [f64; N],
+    pub(crate) f: [f64; N],
+    /// The controller's proposal for the next step.
+    h: f64,
+    control: ControlState,
+    stats: Stats,
+    out: Vec<[f64; N]>,
+    start: Instant,
+}
+
+/// The step a [`Run`] asks to attempt next.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Proposal {
+    /// The step size.
+    pub(crate) h: f64,
+    /// Whether it lands on the next stop.
+    pub(crate) last: bool,
+}
+
+impl<'s, const N: usize> Run<'s, N> {
+    /// Checks the start and the stops, evaluates `v(t0, y0)` and Hairer's initial step.
+    pub(crate) fn start<M: VectorField<N>>(
+        model: &M,
+        order: u32,
+        control_order: f64,
+        t0: f64,
+        y0: [f64; N],
+        stops: &'s [f64],
+        c: &Control,
+    ) -> Result<Self, IntegrateError> {
+        check_start(model, t0, &y0, stops)?;
+        let start = Instant::now();
+        let t_end = *stops.last().unwrap_or(&t0);
+        let mut stats = Stats::default();
+        let f = model.rhs(t0, &y0);
+        stats.rhs_evals = 1;
+        let h = initial_step(
+            model,
+            t0,
+            &y0,
+            &f,
+            order,
+            c,
+            (t_end - t0).max(f64::MIN_POSITIVE),
+            &mut stats.rhs_evals,
+        );
+        Ok(Self {
+            stops,
+            next: 0,
+            max_steps: c.max_steps,
+            t_end,
+            t: t0,
+            y: y0,
+            f,
+            h,
+            control: ControlState::new(c.controller, control_order),
+            stats,
+            out: Vec::with_capacity(stops.len()),
+            start,
+        })
+    }
+
+    /// Records the stops reached, then proposes the next step (`None` once the last stop is
+    /// reached), counting its `evals` RHS evaluations; an error when the step bound is reached
+    /// or the step size collapsed.
+    #[inline(always)]
+    pub(crate) fn propose(&mut self, evals: u64) -> Result<Option<Proposal>, IntegrateError> {
+        while self.next < self.stops.len() && self.t >= self.stops[self.next] {
+            self.out.push(self.y);
+            self.next += 1;
+        }
+        let Some(&stop) = self.stops.get(self.next) else {
+            return Ok(None);
+        };
+        if self.stats.steps + self.stats.rejected >= self.max_steps {
+            return Err(IntegrateError::TooManySteps {
+                max_steps: self.max_steps,
+                t: self.t,
+                t_end: self.t_end,
+            });
+        }
+        let (h, last) = self.control.landing(self.h, stop - self.t);
+        // Underflow is the controller's step collapsing. A short step that only lands on a
+        // stop close by (a span of 1e-14, say) is not one: it is taken.
+        if h.is_nan() || (!last && h <= 1e-14 * self.t.abs().max(1.0)) {
+            return Err(IntegrateError::StepSizeUnderflow {
+                t: self.t,
+                h,
+                state: self.y.to_vec(),
+            });
+        }
+        self.stats.rhs_evals += evals;
+        Ok(Some(Proposal { h, last }))
+    }
+
+    /// The time after the accepted step `p`.
+    #[inline(always)]
+    fn t_after(&self, p: Proposal) -> f64 {
+        if p.last {
+            self.stops[self.next]
+        } else {
+            self.t + p.h
+        }
+    }
+
+    /// Accepts step `p` with scaled error `err`, ending at `y` with `v = f` there.
+    #[inline(always)]
+    pub(crate) fn accept(&mut self, p: Proposal, err: f64, y: [f64; N], f: [f64; N]) {
+        self.h = self
+            .control
+            .accept(self.h, p.h, err, p.last && p.h < self.h);
+        self.t = self.t_after(p);
+        self.y = y;
+        self.f = f;
+        self.stats.steps += 1;
+    }
+
+    /// Rejects step `p` on its scaled error `err > 1`: the controller shrinks it.
+    #[inline(always)]
+    pub(crate) fn reject(&mut self, p: Proposal, err: f64) {
+        self.h = self.control.reject(p.h, err);
+        self.stats.rejected += 1;
+    }
+
+    /// Rejects step `p` because a stage (or its dense output) left the domain: it is halved.
+    #[inline(always)]
+    pub(crate) fn halve(&mut self, p: Proposal) {
+        self.control.reject(p.h, f64::INFINITY);
+        self.h = 0.5 * p.h;
+        self.stats.rejected += 1;
+    }
+
+    /// Accepts step `p` and ends the run after it (a terminal event); the stop it was heading
+    /// for is not recorded.
+    fn end_after(&mut self, p: Proposal, y: [f64; N]) {
+        self.stats.steps += 1;
+        self.t = self.t_after(p);
+        self.y = y;
+        self.next = self.stops.len();
+    }
+
+    /// The states at the stops reached, the final `(t, y)`, and the statistics.
+    pub(crate) fn finish(mut self) -> (Vec<[f64; N]>, f64, [f64; N], Stats) {
+        self.stats.wall_seconds = self.start.elapsed().as_secs_f64();
+        (self.out, self.t, self.y, self.stats)
+    }
+}
+
 /// The adaptive loop shared by [`solve`] and [`solve_dense`]: lands on every stop time, calls
 /// `on_accept(t, h, y, y_new, f_new, k, evals)` after each accepted step, and returns the
 /// states at the stops reached, the final `(t, y)`, and the statistics.
@@ -354,95 +593,37 @@ fn drive<P: EmbeddedPair, const N: usize, M: VectorField<N>, H>(
 where
     H: FnMut(f64, f64, &[f64; N], &[f64; N], &[f64; N], &mut Stages<N>, &mut u64) -> Hook,
 {
-    check_stops(t0, stops)?;
-    if let Some(reason) = model.domain_violation(&y0) {
-        return Err(IntegrateError::DomainExit {
-            t: t0,
-            state: y0.to_vec(),
-            reason,
-        });
-    }
-    let start = Instant::now();
-    let t_end = *stops.last().unwrap_or(&t0);
-    let mut stats = Stats::default();
-    let mut out = Vec::with_capacity(stops.len());
-    let (mut t, mut y) = (t0, y0);
-    let mut f = model.rhs(t, &y);
-    stats.rhs_evals = 1;
-    let mut h = initial_step(
-        model,
-        t,
-        &y,
-        &f,
-        P::ORDER,
-        c,
-        (t_end - t0).max(f64::MIN_POSITIVE),
-        &mut stats.rhs_evals,
-    );
-    let mut control = ControlState::new(c.controller, P::CONTROL_ORDER);
+    let mut run = Run::start(model, P::ORDER, P::CONTROL_ORDER, t0, y0, stops, c)?;
     let mut k: Stages<N> = [[0.0; N]; MAX_STAGES];
-    'stops: for &stop in stops {
-        while t < stop {
-            if stats.steps + stats.rejected >= c.max_steps {
-                return Err(IntegrateError::TooManySteps {
-                    max_steps: c.max_steps,
-                    t,
-                    t_end,
-                });
-            }
-            let (h_try, last) = control.landing(h, stop - t);
-            // Underflow is the controller's step collapsing. A short step that only lands on a
-            // stop close by (a span of 1e-14, say) is not one: it is taken.
-            if h_try.is_nan() || (!last && h_try <= 1e-14 * t.abs().max(1.0)) {
-                return Err(IntegrateError::StepSizeUnderflow {
-                    t,
-                    h: h_try,
-                    state: y.to_vec(),
-                });
-            }
-            stats.rhs_evals += P::EVALS_PER_STEP;
-            match P::attempt(model, t, &y, &f, h_try, c.rtol, c.atol, &mut k) {
-                Attempt::Done {
-                    y: y_new,
-                    f: f_new,
-                    err,
-                } if err <= 1.0 => {
-                    match on_accept(t, h_try, &y, &y_new, &f_new, &mut k, &mut stats.rhs_evals) {
-                        Hook::Reject => {
-                            h = 0.5 * h_try;
-                            stats.rejected += 1;
-                            control.reject(h_try, f64::INFINITY);
-                            continue;
-                        }
-                        Hook::Continue => {}
-                        Hook::Stop => {
-                            stats.steps += 1;
-                            t = if last { stop } else { t + h_try };
-                            y = y_new;
-                            break 'stops;
-                        }
+    while let Some(p) = run.propose(P::EVALS_PER_STEP)? {
+        match P::attempt(model, run.t, &run.y, &run.f, p.h, c.rtol, c.atol, &mut k) {
+            Attempt::Done {
+                y: y_new,
+                f: f_new,
+                err,
+            } if err <= 1.0 => {
+                match on_accept(
+                    run.t,
+                    p.h,
+                    &run.y,
+                    &y_new,
+                    &f_new,
+                    &mut k,
+                    &mut run.stats.rhs_evals,
+                ) {
+                    Hook::Reject => run.halve(p),
+                    Hook::Continue => run.accept(p, err, y_new, f_new),
+                    Hook::Stop => {
+                        run.end_after(p, y_new);
+                        break;
                     }
-                    h = control.accept(h, h_try, err, last && h_try < h);
-                    t = if last { stop } else { t + h_try };
-                    y = y_new;
-                    f = f_new;
-                    stats.steps += 1;
-                }
-                Attempt::Done { err, .. } => {
-                    h = control.reject(h_try, err);
-                    stats.rejected += 1;
-                }
-                Attempt::OutOfDomain => {
-                    control.reject(h_try, f64::INFINITY);
-                    h = 0.5 * h_try;
-                    stats.rejected += 1;
                 }
             }
+            Attempt::Done { err, .. } => run.reject(p, err),
+            Attempt::OutOfDomain => run.halve(p),
         }
-        out.push(y);
     }
-    stats.wall_seconds = start.elapsed().as_secs_f64();
-    Ok((out, t, y, stats))
+    Ok(run.finish())
 }
 
 /// Integrates with pair `P` onto every stop time.
@@ -475,14 +656,7 @@ pub fn solve_dense<P: EmbeddedPair, const N: usize, M: VectorField<N>>(
     events: &[Event],
     c: &Control,
 ) -> Result<DenseSolution<N>, IntegrateError> {
-    check_stops(t0, stops)?;
-    if let Some(reason) = model.domain_violation(&y0) {
-        return Err(IntegrateError::DomainExit {
-            t: t0,
-            state: y0.to_vec(),
-            reason,
-        });
-    }
+    check_start(model, t0, &y0, stops)?;
     let f0 = model.rhs(t0, &y0);
     let mut builder = DenseBuilder::new(model, t0, y0, &f0, P::DENSE_ORDER, events, 1024)?;
     let (stop_y, t_end, y_end, mut stats) = drive::<P, N, M, _>(

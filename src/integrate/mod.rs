@@ -25,9 +25,15 @@
 //! 7th-order extension) and `verner7`/`verner9` (cubic Hermite only: Verner's own
 //! interpolants are not implemented) provide it, the diffsol methods do not.
 //!
+//! **Batches.** [`Integrator::integrate_many`] integrates many starts of one model over the
+//! same stops, each bit for bit what [`Integrator::integrate`] gives it; our explicit pairs
+//! run them eight per step attempt, each lane with its own step size and controller
+//! ([`batch`]; the attractor search and [`crate::scene::Scene::run_batch`] use it).
+//!
 //! Failures are [`IntegrateError`]s that say where and why; no integrator ever returns a
 //! non-finite state or one outside the model's domain.
 
+pub mod batch;
 pub mod controller;
 pub mod dense;
 pub mod diffsol;
@@ -48,7 +54,8 @@ pub use events::{Direction, Event, EventKind, EventRecord};
 pub use registry::{Ladder, Tolerances};
 pub use samples::{Samples, SamplesError};
 
-use crate::model::VectorField;
+use crate::model::{LaneField, VectorField};
+use crate::parallel::*;
 use serde::{Deserialize, Serialize};
 
 /// Work statistics of one run.
@@ -104,6 +111,23 @@ pub trait Integrator: Sync {
         y0: [f64; N],
         stops: &[f64],
     ) -> Result<Solution<N>, IntegrateError>;
+
+    /// Integrates every start of `starts` from `t0` onto every stop time: one result per start,
+    /// in order, each what [`Integrator::integrate`] returns for it, bit for bit. The default
+    /// runs the starts one by one on the thread pool; our explicit pairs run them
+    /// [`crate::model::lanes::LANES`] at a time ([`batch`]).
+    fn integrate_many<const N: usize, M: LaneField<N>>(
+        &self,
+        model: &M,
+        t0: f64,
+        starts: &[[f64; N]],
+        stops: &[f64],
+    ) -> batch::BatchResult<N> {
+        starts
+            .par_iter()
+            .map(|y0| self.integrate(model, t0, *y0, stops))
+            .collect()
+    }
 
     /// Whether [`Integrator::integrate_dense`] gives a continuous extension of the method's
     /// own order (so that its values between the nodes are as accurate as the steps). The
@@ -244,6 +268,29 @@ impl Integrator for Explicit {
             }
         }
     }
+    fn integrate_many<const N: usize, M: LaneField<N>>(
+        &self,
+        model: &M,
+        t0: f64,
+        starts: &[[f64; N]],
+        stops: &[f64],
+    ) -> batch::BatchResult<N> {
+        let c = match self.control() {
+            Ok(c) => c,
+            Err(e) => return starts.iter().map(|_| Err(e.clone())).collect(),
+        };
+        match self.pair {
+            Pair::Dop853 => {
+                batch::solve_batch_parallel::<dop853::Dop853, N, M>(model, t0, starts, stops, &c)
+            }
+            Pair::Verner7 => {
+                batch::solve_batch_parallel::<verner7::Verner7, N, M>(model, t0, starts, stops, &c)
+            }
+            Pair::Verner9 => {
+                batch::solve_batch_parallel::<verner9::Verner9, N, M>(model, t0, starts, stops, &c)
+            }
+        }
+    }
     fn has_dense_output(&self) -> bool {
         // DOP853's 7th-order extension; the Verner pairs have only the cubic Hermite.
         self.pair == Pair::Dop853
@@ -305,6 +352,21 @@ impl Method {
         }
     }
 
+    /// Runs the configured integrator from many starts ([`Integrator::integrate_many`]).
+    pub fn integrate_many<const N: usize, M: LaneField<N>>(
+        &self,
+        model: &M,
+        t0: f64,
+        starts: &[[f64; N]],
+        stops: &[f64],
+    ) -> batch::BatchResult<N> {
+        match self {
+            Method::Rk4(m) => m.integrate_many(model, t0, starts, stops),
+            Method::Adaptive(m) => m.integrate_many(model, t0, starts, stops),
+            Method::Explicit(m) => m.integrate_many(model, t0, starts, stops),
+        }
+    }
+
     /// Whether the configured integrator has dense output ([`Integrator::has_dense_output`]).
     pub fn has_dense_output(&self) -> bool {
         match self {
@@ -344,6 +406,15 @@ impl Integrator for Method {
         stops: &[f64],
     ) -> Result<Solution<N>, IntegrateError> {
         Method::integrate(self, model, t0, y0, stops)
+    }
+    fn integrate_many<const N: usize, M: LaneField<N>>(
+        &self,
+        model: &M,
+        t0: f64,
+        starts: &[[f64; N]],
+        stops: &[f64],
+    ) -> batch::BatchResult<N> {
+        Method::integrate_many(self, model, t0, starts, stops)
     }
     fn has_dense_output(&self) -> bool {
         Method::has_dense_output(self)
@@ -432,6 +503,24 @@ pub(crate) fn check_tolerances(rtol: f64, atol: f64) -> Result<(), IntegrateErro
 }
 
 /// Validates the stop list shared by every integrator.
+/// [`check_stops`], and that the initial state is inside the model's domain.
+pub(crate) fn check_start<const N: usize, M: VectorField<N>>(
+    model: &M,
+    t0: f64,
+    y0: &[f64; N],
+    stops: &[f64],
+) -> Result<(), IntegrateError> {
+    check_stops(t0, stops)?;
+    match model.domain_violation(y0) {
+        Some(reason) => Err(IntegrateError::DomainExit {
+            t: t0,
+            state: y0.to_vec(),
+            reason,
+        }),
+        None => Ok(()),
+    }
+}
+
 pub(crate) fn check_stops(t0: f64, stops: &[f64]) -> Result<(), IntegrateError> {
     let bad = |value: f64| IntegrateError::InvalidSetting {
         field: "stops",

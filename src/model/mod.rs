@@ -11,7 +11,9 @@
 //! * [`FixedShape::jeffery`]: the solid ellipsoid, `B = f0 f1` (`eta_in -> infinity`).
 
 pub mod clock;
+pub mod exp;
 pub mod geometry;
+pub mod lanes;
 pub mod quasi_spherical;
 pub mod shape;
 pub mod shear;
@@ -19,6 +21,7 @@ pub mod trig;
 
 pub use clock::{Clock, Clocked};
 pub use geometry::EllipsoidFamily;
+pub use lanes::{LaneField, Lanes};
 pub use shape::{PaperFitV09, ShapeFunctions, WithSlope};
 pub use shear::ShearProtocol;
 
@@ -117,7 +120,18 @@ pub fn tumbling_factor<S: ShapeFunctions + ?Sized>(
 /// [`ShapeFunctions::f2_value`], which may skip work that cannot change the result.
 #[inline(always)]
 pub fn tumbling_value<S: ShapeFunctions + ?Sized>(shape: &S, v: Viscosities, alpha: f64) -> f64 {
-    let f2 = shape.f2_value(alpha);
+    tumbling_value_from(shape, v, alpha, shape.f2_value(alpha))
+}
+
+/// [`tumbling_value`] with `f2(alpha)` given (the lane kernel computes it for all lanes
+/// first, [`ShapeFunctions::f2_value_lanes`]).
+#[inline(always)]
+pub fn tumbling_value_from<S: ShapeFunctions + ?Sized>(
+    shape: &S,
+    v: Viscosities,
+    alpha: f64,
+    f2: f64,
+) -> f64 {
     let d = if v.eta_mb == 0.0 {
         1.0 + f2 * (v.eta_in - 1.0)
     } else {
@@ -282,6 +296,30 @@ impl<S: ShapeFunctions> VectorField<2> for Deformable<S> {
     }
 }
 
+/// The right-hand side of [`VectorField::rhs`] on [`Lanes`]: the shear rate and
+/// `sin 2theta`, `cos 2theta` with the lane sine, `f2` by [`ShapeFunctions::f2_value_lanes`]
+/// (the paper's fit: with the lane `exp`), the rest of the shape functions lane by lane, and
+/// the combination lane-wise, every operation in the order of the scalar code (so the bits of
+/// `rhs` per lane; tested).
+impl<S: ShapeFunctions> LaneField<2> for Deformable<S> {
+    #[inline(always)]
+    fn rhs_lanes(&self, t: Lanes, y: &[Lanes; 2]) -> [Lanes; 2] {
+        let [alpha, theta] = *y;
+        let gamma = lanes::shear_rate(&self.shear, t);
+        let (sin2, cos2) = lanes::sin_cos(Lanes::splat(2.0) * theta);
+        let f2 = self.shape.f2_value_lanes(alpha);
+        let b = alpha.zip(f2, |a, f2| {
+            tumbling_value_from(&self.shape, self.viscosities, a, f2)
+        });
+        let s = alpha.map(|a| self.shape.restoring_force(a).value);
+        let wall = Lanes::splat(1.0) - alpha * alpha * Lanes::splat(self.inv_alpha_max2);
+        [
+            wall * (Lanes::splat(self.relax) * s + gamma * Lanes::splat(self.coupling) * sin2),
+            Lanes::splat(0.5) * gamma * (b * cos2 - Lanes::splat(1.0)),
+        ]
+    }
+}
+
 /// Which fixed-shape limit a [`FixedShape`] model is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -366,6 +404,9 @@ impl VectorField<1> for FixedShape {
         Some(self.shear)
     }
 }
+
+/// Lane by lane (the defaults): its `cos` is libm's.
+impl LaneField<1> for FixedShape {}
 
 /// The steady tank-treading angle `theta_0 = 0.5 arccos(1/B)` for `B >= 1`, `None` otherwise
 /// (Eq. 3 with `d theta/dt = 0`).

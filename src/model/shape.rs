@@ -5,6 +5,7 @@
 //! The equations of motion ([`super::Deformable`]) only see this trait, so the general-V*
 //! ellipsoid geometry can replace the paper's V* = 0.9 fits without touching them.
 
+use super::lanes::{self, Lanes, Real};
 use std::fmt::Debug;
 
 /// A value and its derivative with respect to `alpha`.
@@ -35,6 +36,11 @@ pub trait ShapeFunctions: Debug + Send + Sync {
     #[inline(always)]
     fn f2_value(&self, alpha: f64) -> f64 {
         self.f2(alpha).value
+    }
+    /// [`ShapeFunctions::f2_value`] in every lane, bit for bit (the default: lane by lane).
+    #[inline(always)]
+    fn f2_value_lanes(&self, alpha: Lanes) -> Lanes {
+        alpha.map(|a| self.f2_value(a))
     }
     /// `f3(alpha) = 0.5 E_s R_0 / (f1^2 V)` and its derivative, or `None` where this
     /// implementation has no membrane-viscosity factor (then `eta_mb` must be 0).
@@ -84,7 +90,7 @@ impl ShapeFunctions for PaperFitV09 {
     fn f2(&self, alpha: f64) -> WithSlope {
         let a2 = alpha * alpha;
         let a5 = a2 * a2 * alpha;
-        let e = (124.0 * (alpha - 0.39)).exp();
+        let e = super::exp::exp(124.0 * (alpha - 0.39));
         WithSlope {
             value: 0.3185 + 0.6 * a2 + 14.0 * a5 * alpha + e,
             slope: 1.2 * alpha + 84.0 * a5 + 124.0 * e,
@@ -105,8 +111,22 @@ impl ShapeFunctions for PaperFitV09 {
         if x < -38.2 {
             poly
         } else {
-            poly + x.exp()
+            poly + super::exp::exp(x)
         }
+    }
+    /// [`ShapeFunctions::f2_value`] of the fit in every lane: the same operations, with the
+    /// `exp` of every lane computed (vectorised, [`lanes::exp`]) and the skipped ones dropped.
+    #[inline(always)]
+    fn f2_value_lanes(&self, alpha: Lanes) -> Lanes {
+        let a2 = alpha * alpha;
+        let a5 = a2 * a2 * alpha;
+        let poly = Lanes::splat(0.3185) + Lanes::splat(0.6) * a2 + Lanes::splat(14.0) * a5 * alpha;
+        let x = Lanes::splat(124.0) * (alpha - Lanes::splat(0.39));
+        let mut skip = [false; lanes::LANES];
+        for l in 0..lanes::LANES {
+            skip[l] = x.0[l] < -38.2;
+        }
+        Lanes::select(skip, poly, poly + lanes::exp(x))
     }
     fn f3(&self, _alpha: f64) -> Option<WithSlope> {
         None

@@ -23,9 +23,10 @@ pub use registry::{ModelInfo, ShapeKind, MODELS};
 use crate::error::{IntegrateError, SceneError};
 use crate::integrate::{Direction, Event, EventKind, Method, Samples, Solution, Stats};
 use crate::model::{
-    Clock, Clocked, Deformable, EllipsoidFamily, FixedShape, PaperFitV09, ShapeFunctions,
-    ShearProtocol, VectorField, Viscosities,
+    Clock, Clocked, Deformable, EllipsoidFamily, FixedShape, LaneField, PaperFitV09,
+    ShapeFunctions, ShearProtocol, VectorField, Viscosities,
 };
+use crate::parallel::*;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -539,11 +540,14 @@ impl Scene {
     /// (`N = 2`; alpha is NaN if the scene gives none), `[theta]` for a fixed shape (`N = 1`).
     /// [`with_model!`](crate::with_model) binds it with the model's own `N`.
     pub fn initial_state<const N: usize>(&self) -> [f64; N] {
-        let (alpha, theta) = (
-            self.spec.initial.alpha.unwrap_or(f64::NAN),
-            self.spec.initial.theta,
-        );
-        std::array::from_fn(|i| if i + 1 == N { theta } else { alpha })
+        self.state_of(&self.spec.initial)
+    }
+
+    /// The state `[alpha, theta]` (or `[theta]`) of an initial condition; a start without
+    /// `alpha` takes the scene's.
+    fn state_of<const N: usize>(&self, start: &InitialSpec) -> [f64; N] {
+        let alpha = start.alpha.or(self.spec.initial.alpha).unwrap_or(f64::NAN);
+        std::array::from_fn(|i| if i + 1 == N { start.theta } else { alpha })
     }
 
     /// Integrates the scene with its integrator: the output times and every `t = n/f`.
@@ -569,6 +573,33 @@ impl Scene {
     /// Integrates the scene with another integrator.
     pub fn run_with(&self, method: &Method) -> Result<Trajectory, IntegrateError> {
         crate::with_model!(self, |model, y0| self.run_on(model, y0, method))
+    }
+
+    /// [`Scene::run_with`] from each of `starts` in place of the scene's initial condition,
+    /// one result per start, in order, on the thread pool. Each is bit for bit the run of the
+    /// scene with that initial condition; with one of our explicit pairs and exact output
+    /// without events (the common case of an ensemble of starts) the starts run
+    /// [`crate::model::lanes::LANES`] at a time ([`crate::integrate::batch`]). A start outside
+    /// the model's domain is that start's error.
+    pub fn run_batch(
+        &self,
+        method: &Method,
+        starts: &[InitialSpec],
+    ) -> Vec<Result<Trajectory, IntegrateError>> {
+        crate::with_model!(self, |model, _y0| {
+            let states: Vec<_> = starts.iter().map(|s| self.state_of(s)).collect();
+            if self.spec.noise.is_none()
+                && self.output == OutputMode::Exact
+                && self.events.is_empty()
+            {
+                run_model_many(model, &states, method, &self.times, &self.spec.shear())
+            } else {
+                states
+                    .par_iter()
+                    .map(|y0| self.run_on(model, *y0, method))
+                    .collect()
+            }
+        })
     }
 
     /// The run of [`Scene::run_with`] on `field` in place of the scene's model: for a wrapper
@@ -786,30 +817,76 @@ pub fn run_model<const N: usize, M: VectorField<N>>(
     times: &[f64],
     shear: &ShearProtocol,
 ) -> Result<Trajectory, IntegrateError> {
-    let end = times.last().copied().unwrap_or(0.0);
-    let strobe_times = shear.stroboscopic_times(0.0, end);
-    let stops = merge_stops(times, &strobe_times);
-    let stop_times: Vec<f64> = stops.iter().map(|s| s.0).collect();
-    let Solution { y, stats, .. } = method.integrate(model, 0.0, y0, &stop_times)?;
-    let (mut alphas, mut thetas) = (vec![0.0; times.len()], vec![0.0; times.len()]);
-    let mut strobe = Strobe::default();
-    for (state, &(t, si, sj)) in y.iter().zip(&stops) {
-        let (alpha, theta) = model.observe(state);
-        if let Some(si) = si {
-            alphas[si] = alpha;
-            thetas[si] = theta;
-        }
-        if let Some(sj) = sj {
-            strobe.n.push(strobe_times[sj].0);
-            strobe.samples.push(t, alpha, theta);
+    let stops = StrobeStops::new(times, shear);
+    let solution = method.integrate(model, 0.0, y0, &stops.times)?;
+    Ok(stops.split(model, times, solution))
+}
+
+/// [`run_model`] from each of `starts`, one result per start in order
+/// ([`Method::integrate_many`]: lane batches for our explicit pairs, bit for bit the same).
+pub fn run_model_many<const N: usize, M: LaneField<N>>(
+    model: &M,
+    starts: &[[f64; N]],
+    method: &Method,
+    times: &[f64],
+    shear: &ShearProtocol,
+) -> Vec<Result<Trajectory, IntegrateError>> {
+    let stops = StrobeStops::new(times, shear);
+    method
+        .integrate_many(model, 0.0, starts, &stops.times)
+        .into_iter()
+        .map(|r| r.map(|solution| stops.split(model, times, solution)))
+        .collect()
+}
+
+/// The stops of [`run_model`]: the union of the output times and the stroboscopic times.
+struct StrobeStops {
+    strobe_times: Vec<(u64, f64)>,
+    stops: Vec<Stop>,
+    times: Vec<f64>,
+}
+
+impl StrobeStops {
+    fn new(times: &[f64], shear: &ShearProtocol) -> Self {
+        let end = times.last().copied().unwrap_or(0.0);
+        let strobe_times = shear.stroboscopic_times(0.0, end);
+        let stops = merge_stops(times, &strobe_times);
+        let times = stops.iter().map(|s| s.0).collect();
+        Self {
+            strobe_times,
+            stops,
+            times,
         }
     }
-    Ok(Trajectory {
-        samples: Samples::from_equal(times.to_vec(), alphas, thetas),
-        strobe,
-        events: Vec::new(),
-        stats,
-    })
+
+    /// The solution at the stops split back into samples at `times` and the strobe.
+    fn split<const N: usize, M: VectorField<N>>(
+        &self,
+        model: &M,
+        times: &[f64],
+        solution: Solution<N>,
+    ) -> Trajectory {
+        let Solution { y, stats, .. } = solution;
+        let (mut alphas, mut thetas) = (vec![0.0; times.len()], vec![0.0; times.len()]);
+        let mut strobe = Strobe::default();
+        for (state, &(t, si, sj)) in y.iter().zip(&self.stops) {
+            let (alpha, theta) = model.observe(state);
+            if let Some(si) = si {
+                alphas[si] = alpha;
+                thetas[si] = theta;
+            }
+            if let Some(sj) = sj {
+                strobe.n.push(self.strobe_times[sj].0);
+                strobe.samples.push(t, alpha, theta);
+            }
+        }
+        Trajectory {
+            samples: Samples::from_equal(times.to_vec(), alphas, thetas),
+            strobe,
+            events: Vec::new(),
+            stats,
+        }
+    }
 }
 
 /// Runs one model with dense output and events: the integrator lands exactly on every

@@ -1,4 +1,5 @@
-//! Eight SDE paths per step: the lane kernel of the ensembles.
+//! Eight SDE paths per step: the lane kernel of the ensembles (the value type, [`Lanes`], and
+//! its sine are in [`crate::model::lanes`]).
 //!
 //! Every path of an ensemble takes the same fixed steps (same grid, same stop times), so
 //! [`LANES`] of them advance together: one step of the method ([`SdeIntegrator::step`],
@@ -15,93 +16,8 @@
 use super::rng::StreamRng;
 use super::{steps_for, SdeIntegrator, ShearDrivenSde, StageTime};
 use crate::error::IntegrateError;
-use crate::model::{trig, DomainViolation, ShearProtocol};
-use std::f64::consts::PI;
-use std::ops::{Add, Mul, Sub};
-
-/// Paths per lane group.
-pub const LANES: usize = 8;
-
-/// One `f64` per path of a lane group; arithmetic is lane-wise IEEE (no fused operations),
-/// so each lane computes exactly what the same expression on one `f64` computes.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Lanes(pub [f64; LANES]);
-
-impl Lanes {
-    /// Every lane `v`.
-    #[inline(always)]
-    pub fn splat(v: f64) -> Self {
-        Self([v; LANES])
-    }
-    #[inline(always)]
-    fn zip(self, o: Self, f: impl Fn(f64, f64) -> f64) -> Self {
-        Self(std::array::from_fn(|l| f(self.0[l], o.0[l])))
-    }
-}
-
-impl From<f64> for Lanes {
-    #[inline(always)]
-    fn from(v: f64) -> Self {
-        Self::splat(v)
-    }
-}
-impl Add for Lanes {
-    type Output = Self;
-    #[inline(always)]
-    fn add(self, o: Self) -> Self {
-        self.zip(o, |a, b| a + b)
-    }
-}
-impl Sub for Lanes {
-    type Output = Self;
-    #[inline(always)]
-    fn sub(self, o: Self) -> Self {
-        self.zip(o, |a, b| a - b)
-    }
-}
-impl Mul for Lanes {
-    type Output = Self;
-    #[inline(always)]
-    fn mul(self, o: Self) -> Self {
-        self.zip(o, |a, b| a * b)
-    }
-}
-
-/// `(sin x, cos x)` lane-wise: [`trig::sin_cos_reduced`] on every lane (branch-free, so the
-/// loop vectorises), then libm's value on a lane with `|x| > 1e8` or non-finite `x`; each lane
-/// gets exactly the bits of the scalar [`trig::sin_cos`] (tested).
-#[inline(always)]
-pub fn sin_cos(x: Lanes) -> (Lanes, Lanes) {
-    let mut s_out = [0.0; LANES];
-    let mut c_out = [0.0; LANES];
-    for l in 0..LANES {
-        (s_out[l], c_out[l]) = trig::sin_cos_reduced(x.0[l]);
-    }
-    for l in 0..LANES {
-        if trig::needs_libm(x.0[l]) {
-            (s_out[l], c_out[l]) = x.0[l].sin_cos();
-        }
-    }
-    (Lanes(s_out), Lanes(c_out))
-}
-
-/// `cos x` lane-wise ([`sin_cos`]).
-#[inline(always)]
-pub fn cos(x: Lanes) -> Lanes {
-    sin_cos(x).1
-}
-
-/// [`ShearProtocol::rate`] at four times, with the lane sine ([`sin_cos`]).
-#[inline(always)]
-pub fn shear_rate(shear: &ShearProtocol, t: Lanes) -> Lanes {
-    if shear.is_steady() {
-        Lanes::splat(shear.mean)
-    } else {
-        Lanes::splat(shear.mean)
-            + Lanes::splat(shear.amplitude)
-                * sin_cos(Lanes::splat(2.0 * PI * shear.frequency) * t).0
-    }
-}
+pub use crate::model::lanes::{cos, shear_rate, sin_cos, Lanes, LANES};
+use crate::model::DomainViolation;
 
 /// Steps whose shear rates are computed together before they are taken.
 const BLOCK: usize = 64;
@@ -232,7 +148,7 @@ fn advance<I: SdeIntegrator, P: ShearDrivenSde>(
 mod tests {
     use super::*;
     use crate::integrate::sde::{heun::Heun, AdditiveNoise};
-    use crate::model::{FixedShape, PaperFitV09};
+    use crate::model::{FixedShape, PaperFitV09, ShearProtocol};
 
     /// The run-time chosen kernel (AVX2 where the CPU has it) and the baseline build of the
     /// same body give the same bits, over 2000 steps of noisy Jeffery paths in every lane.
@@ -255,30 +171,5 @@ mod tests {
             out.map(|v| v.0.map(f64::to_bits))
         };
         assert_eq!(run(true), run(false));
-    }
-
-    /// Each lane gives the scalar `trig::sin_cos` bits (which is checked against libm in
-    /// `model::trig`), near zero, over the scenes' range, and beyond the reduction range.
-    #[test]
-    fn sin_cos_is_the_scalar_kernel_per_lane() {
-        for i in 0..20_000 {
-            let base = -200.0 + 400.0 * (i as f64) / 20_000.0;
-            let x = Lanes([
-                base,
-                base + 1e-3,
-                -base * 0.37,
-                base * 1e-4,
-                1e12,
-                f64::NAN,
-                -1e9,
-                PI,
-            ]);
-            let (s, c) = sin_cos(x);
-            for l in 0..LANES {
-                let (es, ec) = trig::sin_cos(x.0[l]);
-                assert_eq!(s.0[l].to_bits(), es.to_bits(), "sin lane {l} at {}", x.0[l]);
-                assert_eq!(c.0[l].to_bits(), ec.to_bits(), "cos lane {l} at {}", x.0[l]);
-            }
-        }
     }
 }

@@ -95,40 +95,12 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
     pb.finish_and_clear();
 
     // Batch: 1000 initial angles of the TT scene at rtol 1e-8.
-    let tt = files
-        .iter()
-        .find(|p| p.ends_with("tt.json"))
-        .ok_or_else(|| Failure::io("bench/scenes/tt.json missing"))?;
-    let tt_spec = SceneFile::read(tt)?;
-    let tt_scene = Scene::new(tt_spec.clone())?;
     let n = if opts.quick { 200 } else { 1000 };
-    let thetas: Vec<f64> = (0..n)
-        .map(|i| -std::f64::consts::FRAC_PI_2 + std::f64::consts::PI * i as f64 / n as f64)
-        .collect();
-    let method = Method::Explicit(Explicit::new(Pair::Dop853, 1e-8, 1e-10));
-    let (t1, th1) = bench::batch(&tt_scene, &thetas, &method, 1).map_err(Failure::io)?;
-    let (t2, th2) = bench::batch(&tt_scene, &thetas, &method, 2).map_err(Failure::io)?;
-    let identical = th1 == th2;
-    let mut batch = vec![
-        serde_json::json!({"solver": "ours dop853", "threads": 1, "wall_min": t1}),
-        serde_json::json!({"solver": "ours dop853", "threads": 2, "wall_min": t2, "speedup": t1 / t2, "bit_identical_to_1_thread": identical}),
-    ];
-    for peer in ["diffrax-Tsit5", "diffrax-Dopri8", "numbalsoda-DOP853"] {
-        match peers::peer_batch(&tt_spec, peer, 1e-8, &thetas, tt_spec.time.end) {
-            Ok((_, _, th)) if th.len() != thetas.len() => {
-                batch.push(serde_json::json!({"solver": peer, "failure": format!("returned {} final angles for {} starts", th.len(), thetas.len())}))
-            }
-            Ok((w, c, th)) => {
-                let dev = th
-                    .iter()
-                    .zip(&th2)
-                    .map(|(a, b)| (a - b).abs())
-                    .fold(0.0, f64::max);
-                batch.push(serde_json::json!({"solver": peer, "wall_min": w, "compile_seconds": c, "ratio_to_ours_2_threads": w / t2, "max_final_theta_difference_to_ours": dev}));
-            }
-            Err(e) => batch.push(serde_json::json!({"solver": peer, "failure": e.to_string()})),
-        }
-    }
+    let batch = batch_report(
+        n,
+        &["diffrax-Tsit5", "diffrax-Dopri8", "numbalsoda-DOP853"],
+        false,
+    )?;
 
     let load_after = bench::load_average();
     let versions = peers::versions().map_err(ref_err)?;
@@ -170,10 +142,8 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
     }
     md += "\n## Overhead of our explicit methods and diffsol's tsit45 (minimum wall time / (RHS evaluations x one RHS on the run's own stage states))\n\n";
     md += &overhead::table(&overheads);
-    md += &format!(
-        "\n## Batch: {n} initial angles of the TT scene at rtol 1e-8\n\n```json\n{}\n```\n",
-        serde_json::to_string_pretty(&batch).expect("json")
-    );
+    md += "\n";
+    md += &batch.markdown().replacen("# ", "## ", 1);
     super::output::write_file(&opts.out.join(format!("{stem}.md")), md.as_bytes())?;
     let mut fig = bench::plot(&rows, &names);
     // The figure writes NAME.json with its plot data: keep it apart from the results JSON.
@@ -189,6 +159,53 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
         ));
     }
     super::output::write_stdout(&md)
+}
+
+/// The batch case ([`bench::batch::run`]) on the TT bench scene at dop853 rtol 1e-8 with
+/// `peers` (names of `reference/python/peers.py`) through the Python bridge.
+/// With `search`, also the attractor search of Fig. 4's kind: the SW bench scene
+/// (gamma_0 = 10, eta_in = 6) at f = 0.1, from 24 initial angles.
+pub fn batch_report(
+    n: usize,
+    peers: &[&str],
+    search: bool,
+) -> Result<bench::batch::BatchReport, Failure> {
+    use vesicle_harness::reference::peers as bridge;
+    let tt = bench::scene_files(true)
+        .map_err(Failure::io)?
+        .pop()
+        .ok_or_else(|| Failure::io("bench/scenes/tt.json missing"))?;
+    let tt_spec = SceneFile::read(&tt)?;
+    let tt_scene = Scene::new(tt_spec.clone())?;
+    let method = Method::Explicit(Explicit::new(Pair::Dop853, 1e-8, 1e-10));
+    let calls: Vec<(&str, Box<bench::batch::Peer<'_>>)> = peers
+        .iter()
+        .map(|&peer| {
+            let spec = &tt_spec;
+            let call: Box<bench::batch::Peer<'_>> = Box::new(move |thetas: &[f64]| {
+                bridge::peer_batch(spec, peer, 1e-8, thetas, spec.time.end)
+                    .map(|(wall, _, th)| (wall, th))
+                    .map_err(|e| e.to_string())
+            });
+            (peer, call)
+        })
+        .collect();
+    let refs: Vec<(&str, &bench::batch::Peer<'_>)> =
+        calls.iter().map(|(n, c)| (*n, c.as_ref())).collect();
+    let mut searches = Vec::new();
+    if search {
+        let sw = bench::scene_files(false)
+            .map_err(Failure::io)?
+            .into_iter()
+            .find(|p| p.ends_with("sw.json"))
+            .ok_or_else(|| Failure::io("bench/scenes/sw.json missing"))?;
+        let mut spec = SceneFile::read(&sw)?;
+        spec.flow.frequency = 0.1;
+        searches.push(("sw at f = 0.1", Scene::new(spec)?, 24));
+    }
+    let searches: Vec<(&str, &Scene, usize)> =
+        searches.iter().map(|(n, s, k)| (*n, s, *k)).collect();
+    bench::batch::run(&tt_scene, n, &method, &refs, &searches).map_err(Failure::io)
 }
 
 fn machine() -> serde_json::Value {

@@ -212,6 +212,17 @@ enum BenchAction {
         #[arg(long, default_value = "bench/results")]
         out: PathBuf,
     },
+    /// The batch target: initial angles of the TT scene at dop853 rtol 1e-8, ours one by one
+    /// and in lane groups on 1 and 2 threads against numbalsoda's DOP853 loop (needs the
+    /// `reference` feature and `bash ci/setup-bench.sh`; writes batch.md/.json).
+    Batch {
+        /// Initial angles.
+        #[arg(long, default_value_t = 1000)]
+        starts: usize,
+        /// Output directory.
+        #[arg(long, default_value = "bench/results")]
+        out: PathBuf,
+    },
     /// Width at chi = 1000, f = 0.1 (Jeffery) to 3 digits: Fokker-Planck against the ensemble,
     /// side by side, and the ensemble's throughput on 1 and 2 threads (writes noise.md/.json).
     Noise {
@@ -461,6 +472,24 @@ fn bench_overhead(out: &std::path::Path) -> Result<(), Failure> {
     write_report(out, "overhead", &r.markdown(), &r)
 }
 
+/// `vesicle bench batch`: [`bench::batch_report`] against numbalsoda's DOP853 loop; prints the
+/// Markdown and writes `batch.md` and `batch.json` into `out`.
+#[cfg(feature = "reference")]
+fn bench_batch(starts: usize, out: &std::path::Path) -> Result<(), Failure> {
+    if !(1..=1_000_000).contains(&starts) {
+        return Err(Failure::invalid(format!(
+            "invalid --starts {starts}: allowed 1 <= starts <= 1e6"
+        )));
+    }
+    let r = bench::batch_report(starts, &["numbalsoda-DOP853"], true)?;
+    write_report(out, "batch", &r.markdown(), &r)
+}
+
+#[cfg(not(feature = "reference"))]
+fn bench_batch(_starts: usize, _out: &std::path::Path) -> Result<(), Failure> {
+    Err(Failure::invalid("`bench batch` runs numbalsoda's loop through the Python bridge: `bash ci/setup-bench.sh`, then `cargo run --release --features vesicle-cli/reference -- bench batch`"))
+}
+
 /// `vesicle bench noise`: runs [`vesicle_harness::bench::noise::run`], prints the Markdown and
 /// writes `noise.md` and `noise.json` into `out`.
 fn bench_noise(trajectories: usize, periods: usize, out: &std::path::Path) -> Result<(), Failure> {
@@ -615,6 +644,9 @@ fn dispatch(command: Command, limit: f64) -> Result<(), Failure> {
         Command::Bench {
             action: BenchAction::Overhead { out },
         } => bench_overhead(&out),
+        Command::Bench {
+            action: BenchAction::Batch { starts, out },
+        } => bench_batch(starts, &out),
         Command::Bench {
             action:
                 BenchAction::Noise {

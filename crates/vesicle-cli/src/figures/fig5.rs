@@ -112,7 +112,7 @@ fn initial_shape_claim<M, I>(
     shear: &vesicle_ks::model::ShearProtocol,
 ) -> Claim
 where
-    M: vesicle_ks::model::VectorField<2>,
+    M: vesicle_ks::model::LaneField<2>,
     I: vesicle_ks::integrate::Integrator,
 {
     const ALPHAS: [f64; 4] = [0.15, 0.25, 0.325, 0.35];

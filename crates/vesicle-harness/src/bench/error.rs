@@ -1,5 +1,6 @@
 //! Why a benchmark could not run: the typed error of [`super::batch`] and [`super::noise::run`].
 
+use vesicle_ks::analysis::error::AnalysisError;
 use vesicle_ks::error::{IntegrateError, SceneError};
 
 /// A benchmark that could not run.
@@ -14,6 +15,9 @@ pub enum BenchError {
         /// rayon's reason.
         source: rayon::ThreadPoolBuildError,
     },
+    /// An analysis could not be set up on the benchmark's scene (its shear is not periodic).
+    #[error(transparent)]
+    Analysis(#[from] AnalysisError),
     /// A scene derived from the benchmark's scene (another start or end time) is invalid.
     #[error(transparent)]
     Scene(#[from] SceneError),

@@ -12,6 +12,7 @@
 //! configurations are its Pareto front (error against median time, [`pareto_front`]).
 //! Nothing here asserts a time.
 
+pub mod batch;
 mod error;
 pub mod noise;
 pub mod overhead;
@@ -681,46 +682,6 @@ pub fn time_budget(rows: &[Row], scene: &str, target: f64, rhs_cost: f64) -> Str
         }
     }
     s
-}
-
-/// The batch case: `thetas.len()` initial angles of a scene at `method`, on a rayon pool of
-/// `threads`; returns (min wall seconds, final thetas in input order).
-pub fn batch(
-    scene: &Scene,
-    thetas: &[f64],
-    method: &Method,
-    threads: usize,
-) -> Result<(f64, Vec<f64>), BenchError> {
-    use rayon::prelude::*;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(BenchError::pool(threads))?;
-    let mut scenes: Vec<Scene> = Vec::with_capacity(thetas.len());
-    for &th in thetas {
-        let mut spec = scene.spec().clone();
-        spec.initial.theta = th;
-        let end = scene.times().last().copied().unwrap_or(0.0);
-        let s = Scene::new(spec).and_then(|s| s.with_times(vec![end]))?;
-        scenes.push(s);
-    }
-    let run = || -> Result<Vec<f64>, BenchError> {
-        pool.install(|| {
-            scenes
-                .par_iter()
-                .map(|s| {
-                    s.run_with(method)
-                        .map(|t| t.samples.theta()[0])
-                        .map_err(BenchError::integrate("batch"))
-                })
-                .collect()
-        })
-    };
-    let (timing, res) = time_repeated(1.0, 5, f64::INFINITY, run);
-    // No time limit (infinite), so the warm-up is never refused; were it, its time would be
-    // the one measurement.
-    let min = timing.map_or_else(|warm| warm, |t| t.min);
-    Ok((min, res?))
 }
 
 #[cfg(test)]
