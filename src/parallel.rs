@@ -10,7 +10,7 @@
 //! count.
 
 #[cfg(feature = "parallel")]
-pub(crate) use rayon::{join, prelude::*};
+pub(crate) use rayon::{current_num_threads, join, prelude::*};
 
 #[cfg(not(feature = "parallel"))]
 pub(crate) use serial::*;
@@ -49,6 +49,11 @@ mod serial {
         fn par_chunks_mut(&mut self, n: usize) -> std::slice::ChunksMut<'_, T> {
             self.chunks_mut(n)
         }
+    }
+
+    /// `current_num_threads()`: one.
+    pub(crate) fn current_num_threads() -> usize {
+        1
     }
 
     /// `join(a, b)`: `a` then `b`.

@@ -25,8 +25,8 @@ use super::{IntegrateError, Solution};
 use crate::model::lanes::{LaneField, Lanes, LANES};
 use crate::parallel::*;
 
-/// Starts per task of [`solve_batch_parallel`]: four lane groups, so that a task's lanes stay
-/// busy while its trajectories end at different times, and the pool has work to balance.
+/// Most starts per task of [`solve_batch_parallel`]: four lane groups, so that a task's lanes
+/// stay busy while its trajectories end at different times.
 pub const STARTS_PER_TASK: usize = 4 * LANES;
 
 /// One result per start, in input order: what [`super::explicit::solve`] returns for it.
@@ -49,7 +49,10 @@ pub fn solve_batch<P: EmbeddedPair, const N: usize, M: LaneField<N>>(
     lanes::<P, N, M>(model, t0, starts, stops, c)
 }
 
-/// [`solve_batch`] over chunks of [`STARTS_PER_TASK`] starts on the thread pool (in order).
+/// [`solve_batch`] over chunks of starts on the thread pool (in order): at most
+/// [`STARTS_PER_TASK`] and at least one lane group per chunk, and about four chunks per thread
+/// where the starts allow it, so that the pool has work to balance (32 starts on two threads:
+/// four chunks of eight). The chunking does not change any result.
 pub fn solve_batch_parallel<P: EmbeddedPair, const N: usize, M: LaneField<N>>(
     model: &M,
     t0: f64,
@@ -57,7 +60,12 @@ pub fn solve_batch_parallel<P: EmbeddedPair, const N: usize, M: LaneField<N>>(
     stops: &[f64],
     c: &Control,
 ) -> BatchResult<N> {
-    let chunks: Vec<&[[f64; N]]> = starts.chunks(STARTS_PER_TASK).collect();
+    let per_task = starts
+        .len()
+        .div_ceil(4 * current_num_threads())
+        .next_multiple_of(LANES)
+        .clamp(LANES, STARTS_PER_TASK);
+    let chunks: Vec<&[[f64; N]]> = starts.chunks(per_task).collect();
     let parts: Vec<BatchResult<N>> = chunks
         .into_par_iter()
         .map(|chunk| solve_batch::<P, N, M>(model, t0, chunk, stops, c))

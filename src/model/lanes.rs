@@ -13,7 +13,7 @@
 //! [`Real`] is what a formula written once needs to run on either value (one `f64` or a
 //! [`Lanes`]), and [`LaneField`] is a model's right-hand side on lanes.
 
-use super::{exp, trig, ShearProtocol, VectorField};
+use super::{trig, ShearProtocol, VectorField};
 use std::f64::consts::PI;
 use std::ops::{Add, Div, Mul, Sub};
 
@@ -208,19 +208,15 @@ pub fn sin_cos(x: Lanes) -> (Lanes, Lanes) {
     (Lanes(s_out), Lanes(c_out))
 }
 
-/// `exp x` lane-wise: [`exp::exp_reduced`] on every lane (branch-free, vectorises), then
-/// libm's value on a lane outside its range; each lane gets the bits of the scalar
-/// [`exp::exp`] (tested).
+/// `exp x` lane-wise: libm's `exp` per lane, the bits of the scalar right-hand side. (A
+/// branch-free polynomial `exp` shared by both would vectorise, but the ones tried, degree 13
+/// by Estrin's scheme and a degree-8 polynomial with a table of `2^(j/8)`, made the scalar
+/// runs 5-7 % slower than glibc's FMA `exp`, while the lane batch did not gain measurably.)
 #[inline(always)]
 pub fn exp(x: Lanes) -> Lanes {
     let mut out = [0.0; LANES];
     for l in 0..LANES {
-        out[l] = exp::exp_reduced(x.0[l]);
-    }
-    for l in 0..LANES {
-        if exp::needs_libm(x.0[l]) {
-            out[l] = x.0[l].exp();
-        }
+        out[l] = x.0[l].exp();
     }
     Lanes(out)
 }
@@ -333,33 +329,6 @@ mod tests {
                 let (es, ec) = trig::sin_cos(x.0[l]);
                 assert_eq!(s.0[l].to_bits(), es.to_bits(), "sin lane {l} at {}", x.0[l]);
                 assert_eq!(c.0[l].to_bits(), ec.to_bits(), "cos lane {l} at {}", x.0[l]);
-            }
-        }
-    }
-
-    /// Each lane gives the scalar `exp::exp` bits, in and beyond the reduction range.
-    #[test]
-    fn exp_is_the_scalar_kernel_per_lane() {
-        for i in 0..20_000 {
-            let base = -60.0 + 70.0 * (i as f64) / 20_000.0;
-            let x = Lanes([
-                base,
-                -base,
-                base * 11.0,
-                1e-3 * base,
-                800.0,
-                f64::NAN,
-                -750.0,
-                0.0,
-            ]);
-            let e = exp(x);
-            for l in 0..LANES {
-                assert_eq!(
-                    e.0[l].to_bits(),
-                    exp::exp(x.0[l]).to_bits(),
-                    "lane {l} at {}",
-                    x.0[l]
-                );
             }
         }
     }

@@ -11,7 +11,6 @@
 //! * [`FixedShape::jeffery`]: the solid ellipsoid, `B = f0 f1` (`eta_in -> infinity`).
 
 pub mod clock;
-pub mod exp;
 pub mod geometry;
 pub mod lanes;
 pub mod quasi_spherical;

@@ -90,7 +90,7 @@ impl ShapeFunctions for PaperFitV09 {
     fn f2(&self, alpha: f64) -> WithSlope {
         let a2 = alpha * alpha;
         let a5 = a2 * a2 * alpha;
-        let e = super::exp::exp(124.0 * (alpha - 0.39));
+        let e = (124.0 * (alpha - 0.39)).exp();
         WithSlope {
             value: 0.3185 + 0.6 * a2 + 14.0 * a5 * alpha + e,
             slope: 1.2 * alpha + 84.0 * a5 + 124.0 * e,
@@ -111,11 +111,12 @@ impl ShapeFunctions for PaperFitV09 {
         if x < -38.2 {
             poly
         } else {
-            poly + super::exp::exp(x)
+            poly + x.exp()
         }
     }
-    /// [`ShapeFunctions::f2_value`] of the fit in every lane: the same operations, with the
-    /// `exp` of every lane computed (vectorised, [`lanes::exp`]) and the skipped ones dropped.
+    /// [`ShapeFunctions::f2_value`] of the fit in every lane: the same operations (the
+    /// polynomial vectorised), with libm's `exp` of every lane ([`lanes::exp`]) and the
+    /// skipped ones dropped.
     #[inline(always)]
     fn f2_value_lanes(&self, alpha: Lanes) -> Lanes {
         let a2 = alpha * alpha;
