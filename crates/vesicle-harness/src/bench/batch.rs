@@ -170,31 +170,45 @@ pub fn run(
             th,
         ))
     };
-    let (one, th_one) = ours(Batching::OneByOne, 1)?;
-    let (lanes1, th1) = ours(Batching::Lanes, 1)?;
-    let (lanes2, th2) = ours(Batching::Lanes, 2)?;
+    // ROUNDS rounds, each timing every configuration once in turn, so that a slow phase of a
+    // noisy machine does not fall on one configuration only; each row keeps its best.
+    let mut rows: Vec<BatchRow> = Vec::new();
+    let mut bit_identical = true;
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-    let bit_identical = bits(&th_one) == bits(&th1) && bits(&th1) == bits(&th2);
-    let mut rows = vec![one, lanes1, lanes2];
-    for (name, peer) in peers {
-        rows.push(match peer(&thetas) {
-            Ok((_, th)) if th.len() != thetas.len() => BatchRow::failed(
-                name,
-                format!("returned {} final angles for {} starts", th.len(), n),
-            ),
-            Ok((wall, th)) => BatchRow {
-                max_difference: Some(
-                    th.iter()
-                        .zip(&th1)
-                        .map(|(a, b)| (a - b).abs())
-                        .fold(0.0, f64::max),
+    for _ in 0..ROUNDS {
+        let (one, th_one) = ours(Batching::OneByOne, 1)?;
+        let (lanes1, th1) = ours(Batching::Lanes, 1)?;
+        let (lanes2, th2) = ours(Batching::Lanes, 2)?;
+        bit_identical &= bits(&th_one) == bits(&th1) && bits(&th1) == bits(&th2);
+        let mut round = vec![one, lanes1, lanes2];
+        for (name, peer) in peers {
+            round.push(match peer(&thetas) {
+                Ok((_, th)) if th.len() != thetas.len() => BatchRow::failed(
+                    name,
+                    format!("returned {} final angles for {} starts", th.len(), n),
                 ),
-                wall_min: Some(wall),
-                ..BatchRow::failed(name, String::new())
-            }
-            .succeeded(),
-            Err(e) => BatchRow::failed(name, e),
-        });
+                Ok((wall, th)) => BatchRow {
+                    max_difference: Some(
+                        th.iter()
+                            .zip(&th1)
+                            .map(|(a, b)| (a - b).abs())
+                            .fold(0.0, f64::max),
+                    ),
+                    wall_min: Some(wall),
+                    ..BatchRow::failed(name, String::new())
+                }
+                .succeeded(),
+                Err(e) => BatchRow::failed(name, e),
+            });
+        }
+        rows = if rows.is_empty() {
+            round
+        } else {
+            rows.into_iter()
+                .zip(round)
+                .map(|(a, b)| a.best_of(b))
+                .collect()
+        };
     }
     let attractors = searches
         .iter()
@@ -211,7 +225,34 @@ pub fn run(
     })
 }
 
+/// Rounds of [`run`].
+pub const ROUNDS: usize = 3;
+
 impl BatchRow {
+    /// The row of two rounds: the faster minimum and median, the larger maximum, all repeats;
+    /// a failure only when both failed.
+    fn best_of(self, o: BatchRow) -> BatchRow {
+        let pick = |a: Option<f64>, b: Option<f64>, f: fn(f64, f64) -> f64| match (a, b) {
+            (Some(a), Some(b)) => Some(f(a, b)),
+            (a, b) => a.or(b),
+        };
+        let min = |a, b| pick(a, b, f64::min);
+        let max = |a, b| pick(a, b, f64::max);
+        BatchRow {
+            wall_min: min(self.wall_min, o.wall_min),
+            wall_median: min(self.wall_median, o.wall_median),
+            wall_max: max(self.wall_max, o.wall_max),
+            repeats: self.repeats.zip(o.repeats).map(|(a, b)| a + b),
+            max_difference: max(self.max_difference, o.max_difference),
+            failure: if self.failure.is_some() && o.failure.is_some() {
+                self.failure
+            } else {
+                None
+            },
+            ..self
+        }
+    }
+
     /// A peer's row that failed with `why`.
     fn failed(name: &str, why: String) -> Self {
         BatchRow {
@@ -247,8 +288,8 @@ impl BatchReport {
     pub fn markdown(&self) -> String {
         let f = |x: Option<f64>, d: usize| x.map_or("-".into(), |v| format!("{v:.d$}"));
         let mut md = format!(
-            "# Batch: {} initial angles of the TT scene, each to its end\n\nOur method: `{}`. Load average (1, 5, 15 min) before: {}; after: {}. Time: one warm-up, then at least 5 runs (up to 1 s); a peer reports its own minimum. Ratios are of minimum wall times.\n\n| solver | how | threads | wall min (s) | median | max | repeats | time / ours (lanes, 1 thread) | max abs final-theta difference to ours |\n|---|---|---|---|---|---|---|---|---|\n",
-            self.starts, self.method, self.load_average_before, self.load_average_after
+            "# Batch: {} initial angles of the TT scene, each to its end\n\nOur method: `{}`. Load average (1, 5, 15 min) before: {}; after: {}. Time: {} rounds, each running every configuration in turn (one warm-up, then at least 5 runs, up to 1 s; a peer reports its own minimum of 3); each row keeps its best round (minimum, median) and its slowest run (maximum). Ratios are of minimum wall times.\n\n| solver | how | threads | wall min (s) | median | max | repeats | time / ours (lanes, 1 thread) | max abs final-theta difference to ours |\n|---|---|---|---|---|---|---|---|---|\n",
+            self.starts, self.method, self.load_average_before, self.load_average_after, ROUNDS
         );
         let base = self.lanes(1);
         for r in &self.rows {
