@@ -5,7 +5,7 @@
 //! runs [`LANES`] of them per step attempt, one per lane of a [`Lanes`] value
 //! ([`crate::model::lanes`]): the pair's step ([`EmbeddedPair::trial`]) and the model's
 //! right-hand side ([`LaneField::rhs_lanes`]) are evaluated for all lanes together, while each
-//! lane keeps its own time, step size, controller and stop ([`Run`], the same per-trajectory
+//! lane keeps its own time, step size, controller and stop (`Run`, the same per-trajectory
 //! state machine the one-trajectory loop of [`super::explicit`] uses). After each attempt every
 //! lane accepts or rejects on its own error; a lane whose trajectory reached its last stop (or
 //! failed) takes the next start from the queue, and once the queue is empty an idle lane
@@ -16,6 +16,10 @@
 //! evaluation counts) of [`super::explicit::solve`] on its own, in any lane, next to any
 //! neighbours, on any thread (tested). [`solve_batch_parallel`] spreads chunks of starts over
 //! the thread pool; the result does not depend on the thread count either.
+//!
+//! A trajectory's [`super::Stats::wall_seconds`] is the time from its start to its end in its
+//! lane, which it shared with the other lanes (so the walls of a batch add up to more than
+//! the batch took).
 //!
 //! On x86-64 CPUs with AVX2 the kernel is compiled a second time with AVX2 enabled and chosen
 //! at run time (no FMA, so the same bits).
