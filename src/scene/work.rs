@@ -166,12 +166,29 @@ pub fn steps_per_time(method: &Method, rates: Rates) -> f64 {
 /// run of zero shear taking 41 steps where the rates alone estimate one).
 const STARTUP_STEPS: f64 = 50.0;
 
+/// Steps an adaptive method of order `p` takes to resolve the relaxation of the initial shape,
+/// whatever the shear: the deviation `d(t) = d0 e^(-lambda t)` is followed to `rtol`, with a
+/// local error `(lambda h)^(p+1) d` per step, so `h ~ (rtol/d)^(1/(p+1)) / lambda` grows as `d`
+/// decays, and the steps `∫ lambda (d/rtol)^(1/(p+1)) dt` sum to `(p+1) (d0/rtol)^(1/(p+1))`,
+/// independent of `lambda`; with `d0 <= 1`, `(p+1) rtol^(-1/(p+1))`. (The property test over
+/// the schema found esdirk34 at rtol 1e-14 taking 2388 steps for zero shear, where the rates
+/// alone estimate 52: this term gives 12649.)
+fn transient_steps(method: &Method) -> f64 {
+    match method.tolerances() {
+        Some((rtol, _)) if rtol > 0.0 => {
+            let p1 = order(method) + 1.0;
+            p1 * rtol.powf(-1.0 / p1)
+        }
+        _ => 0.0,
+    }
+}
+
 /// Estimated steps of one integration over `duration` with `stops` output stops.
 pub fn integration(method: &Method, rates: Rates, duration: f64, stops: f64) -> f64 {
     let startup = if matches!(method, Method::Rk4(_)) {
         0.0
     } else {
-        STARTUP_STEPS
+        STARTUP_STEPS + transient_steps(method)
     };
     startup + stops + duration.abs() * steps_per_time(method, rates)
 }
