@@ -21,8 +21,7 @@ use super::error::AnalysisError;
 use super::strobe::{eigenvalues, matrix2, reduce_theta_over_pi, state_distance, StroboscopicMap};
 use crate::error::IntegrateError;
 use crate::integrate::Integrator;
-use crate::model::VectorField;
-use crate::parallel::*;
+use crate::model::{LaneField, VectorField};
 use nalgebra::Vector2;
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -65,16 +64,36 @@ pub enum MapKind {
     SymmetricHalf,
 }
 
+/// `(M(y), DM(y))` for a map `M`, or why it could not be applied.
+pub type Applied<const N: usize> = Result<([f64; N], [[f64; N]; N]), AnalysisError>;
+
 /// `M(y)` and `DM(y)` for the map `kind` of `map`.
 pub fn apply_map<const N: usize, M: VectorField<N>, I: Integrator>(
     map: &StroboscopicMap<'_, N, M, I>,
     kind: MapKind,
     y: [f64; N],
-) -> Result<([f64; N], [[f64; N]; N]), AnalysisError> {
+) -> Applied<N> {
     match kind {
         MapKind::Period => Ok(map.map_with_jacobian(y, 1)?),
         MapKind::SymmetricHalf => map.half_map_with_jacobian(y),
     }
+}
+
+/// [`apply_map`] from each of `starts`, in order, bit for bit the same (the variational
+/// equations of all starts in one [`Integrator::integrate_many`]).
+pub fn apply_map_many<const N: usize, M: LaneField<N>, I: Integrator>(
+    map: &StroboscopicMap<'_, N, M, I>,
+    kind: MapKind,
+    starts: &[[f64; N]],
+) -> Vec<Applied<N>> {
+    let mapped = match kind {
+        MapKind::Period => map.map_with_jacobian_many(starts, 1),
+        MapKind::SymmetricHalf => match map.half_map_with_jacobian_many(starts) {
+            Ok(m) => m,
+            Err(e) => return starts.iter().map(|_| Err(e.clone())).collect(),
+        },
+    };
+    mapped.into_iter().map(|r| r.map_err(Into::into)).collect()
 }
 
 /// `C = A B` for square matrices.
@@ -215,35 +234,115 @@ pub fn newton_map<const N: usize, M: VectorField<N>, I: Integrator>(
     alpha_bounds: (f64, f64),
     opts: &NewtonOptions,
 ) -> Result<FixedPoint, NewtonFailure> {
-    let ti = map.theta_idx;
+    let setup = NewtonSetup {
+        kind,
+        winding,
+        alpha_bounds,
+        opts,
+    };
     let mut y = y0;
-    let mut last_res = f64::INFINITY;
-    for it in 0..=opts.max_iterations {
-        let (py, dp) = apply_map(map, kind, y)?;
-        let (f, k) = residual(&y, &py, ti, winding);
+    let mut it = 0;
+    loop {
+        let applied = apply_map(map, kind, y);
+        if let Some(done) = setup.step(map, &mut y, it, applied) {
+            return done;
+        }
+        it += 1;
+    }
+}
+
+/// [`newton_map`] from each of `starts`, in order, bit for bit the same: the open starts take
+/// their Newton steps together, one [`apply_map_many`] per iteration (lane batches for our
+/// explicit pairs), so a start's iterates, result and iteration count are those of
+/// [`newton_map`] from it alone.
+pub fn newton_many<const N: usize, M: LaneField<N>, I: Integrator>(
+    map: &StroboscopicMap<'_, N, M, I>,
+    kind: MapKind,
+    starts: &[[f64; N]],
+    winding: Option<i64>,
+    alpha_bounds: (f64, f64),
+    opts: &NewtonOptions,
+) -> Vec<Result<FixedPoint, NewtonFailure>> {
+    let setup = NewtonSetup {
+        kind,
+        winding,
+        alpha_bounds,
+        opts,
+    };
+    let mut y = starts.to_vec();
+    let mut out: Vec<Option<Result<FixedPoint, NewtonFailure>>> =
+        starts.iter().map(|_| None).collect();
+    let mut open: Vec<usize> = (0..starts.len()).collect();
+    let mut it = 0;
+    while !open.is_empty() {
+        let at: Vec<[f64; N]> = open.iter().map(|&i| y[i]).collect();
+        let applied = apply_map_many(map, kind, &at);
+        open = open
+            .into_iter()
+            .zip(applied)
+            .filter_map(|(i, a)| match setup.step(map, &mut y[i], it, a) {
+                Some(done) => {
+                    out[i] = Some(done);
+                    None
+                }
+                None => Some(i),
+            })
+            .collect();
+        it += 1;
+    }
+    // Every start left `open` with its result.
+    out.into_iter().flatten().collect()
+}
+
+/// What one Newton run is asked ([`newton_map`], [`newton_many`]).
+struct NewtonSetup<'o> {
+    kind: MapKind,
+    winding: Option<i64>,
+    alpha_bounds: (f64, f64),
+    opts: &'o NewtonOptions,
+}
+
+impl NewtonSetup<'_> {
+    /// Iteration `it` at `y`, given `(M(y), DM(y))`: the result when the run ends here
+    /// (converged, the iteration cap, a singular `DM - I`, a failed map), otherwise `None`
+    /// with `y` moved by the damped Newton step (module docs).
+    fn step<const N: usize, M: VectorField<N>, I: Integrator>(
+        &self,
+        map: &StroboscopicMap<'_, N, M, I>,
+        y: &mut [f64; N],
+        it: usize,
+        applied: Applied<N>,
+    ) -> Option<Result<FixedPoint, NewtonFailure>> {
+        let (opts, ti) = (self.opts, map.theta_idx);
+        let (py, dp) = match applied {
+            Ok(m) => m,
+            Err(e) => return Some(Err(e.into())),
+        };
+        let (f, k) = residual(y, &py, ti, self.winding);
         let res = norm(&f);
-        last_res = res;
         if res < opts.residual_tol {
-            return Ok(match kind {
-                MapKind::Period => fixed_point(map, y, &dp, k, res, it),
+            return Some(Ok(match self.kind {
+                MapKind::Period => fixed_point(map, *y, &dp, k, res, it),
                 MapKind::SymmetricHalf => {
                     // P = Q^2 and DQ is pi-periodic in theta, so DP = DQ DQ and a Q winding
                     // k gives P(y) = Q(y + k pi) = Q(y) - k pi = y: P winding 0.
-                    let mut p = fixed_point(map, y, &mat_mul(&dp, &dp), 0, res, it);
+                    let mut p = fixed_point(map, *y, &mat_mul(&dp, &dp), 0, res, it);
                     p.found_as = MapKind::SymmetricHalf;
                     p.half_map_multipliers = Some(eigenvalues(&dp));
                     p
                 }
-            });
+            }));
         }
-        if it == opts.max_iterations {
-            break;
+        if it >= opts.max_iterations {
+            return Some(Err(NewtonFailure::NoConvergence { residual: res }));
         }
         let a: [[f64; N]; N] = std::array::from_fn(|r| {
             std::array::from_fn(|c| dp[r][c] - if r == c { 1.0 } else { 0.0 })
         });
         let minus_f: [f64; N] = std::array::from_fn(|i| -f[i]);
-        let mut dy = solve(&a, &minus_f).ok_or(NewtonFailure::Singular)?;
+        let Some(mut dy) = solve(&a, &minus_f) else {
+            return Some(Err(NewtonFailure::Singular));
+        };
         let mut scale: f64 = 1.0;
         for (i, d) in dy.iter().enumerate() {
             let cap = if i == ti {
@@ -261,11 +360,11 @@ pub fn newton_map<const N: usize, M: VectorField<N>, I: Integrator>(
         for i in 0..N {
             y[i] += dy[i];
             if i != ti {
-                y[i] = y[i].clamp(alpha_bounds.0, alpha_bounds.1);
+                y[i] = y[i].clamp(self.alpha_bounds.0, self.alpha_bounds.1);
             }
         }
+        None
     }
-    Err(NewtonFailure::NoConvergence { residual: last_res })
 }
 
 fn fixed_point<const N: usize, M: VectorField<N>, I: Integrator>(
@@ -329,10 +428,12 @@ impl Default for SearchOptions {
 /// each relaxed for `relax_periods` periods, then Newton with free winding; at zero mean
 /// shear the same seeds, unrelaxed, also start Newton on the half-period map `Q` (module
 /// docs), which finds the repelling symmetric saddles; and Newton on `P` starts unrelaxed
-/// from lower alpha seeds ([`SearchOptions::extra_alpha_seeds`]). Distinct roots are returned sorted by
-/// theta (a root found both ways is kept once, with its `Q` multipliers). Seeds that fail
-/// are skipped (a seed is only a guess).
-pub fn find_fixed_points<const N: usize, M: VectorField<N>, I: Integrator>(
+/// from lower alpha seeds ([`SearchOptions::extra_alpha_seeds`]). Distinct roots are returned
+/// sorted by theta (a root found both ways is kept once, with its `Q` multipliers). Seeds that
+/// fail are skipped (a seed is only a guess). The seeds of each map are iterated together
+/// ([`StroboscopicMap::iterate_many`], [`newton_many`]), which gives each the result it has
+/// alone.
+pub fn find_fixed_points<const N: usize, M: LaneField<N>, I: Integrator>(
     map: &StroboscopicMap<'_, N, M, I>,
     alpha_seed: f64,
     alpha_bounds: (f64, f64),
@@ -340,41 +441,36 @@ pub fn find_fixed_points<const N: usize, M: VectorField<N>, I: Integrator>(
 ) -> Vec<FixedPoint> {
     let ti = map.theta_idx;
     let n = opts.seeds_theta.max(1);
-    let roots: Vec<Option<FixedPoint>> = (0..n)
-        .into_par_iter()
-        .map(|k| {
-            let theta = PI * (-0.5 + (k as f64 + 0.5) / n as f64);
-            let y0: [f64; N] = std::array::from_fn(|i| if i == ti { theta } else { alpha_seed });
-            let y = map.iterate(y0, opts.relax_periods).ok()?.pop()?;
-            newton(map, y, None, alpha_bounds, &opts.newton).ok()
-        })
-        .collect();
-    let symmetric: Vec<Option<FixedPoint>> = if map.check_symmetric().is_ok() {
-        (0..n)
-            .into_par_iter()
-            .map(|k| {
-                let theta = PI * (-0.5 + (k as f64 + 0.5) / n as f64);
-                let y0: [f64; N] =
-                    std::array::from_fn(|i| if i == ti { theta } else { alpha_seed });
-                let kind = MapKind::SymmetricHalf;
-                newton_map(map, kind, y0, None, alpha_bounds, &opts.newton).ok()
-            })
-            .collect()
-    } else {
-        Vec::new()
+    let seed = |k: usize, alpha: f64| -> [f64; N] {
+        let theta = PI * (-0.5 + (k as f64 + 0.5) / n as f64);
+        std::array::from_fn(|i| if i == ti { theta } else { alpha })
     };
+    let grid: Vec<[f64; N]> = (0..n).map(|k| seed(k, alpha_seed)).collect();
+    let relaxed: Vec<[f64; N]> = map
+        .iterate_many(&grid, opts.relax_periods)
+        .into_iter()
+        .filter_map(|r| r.ok()?.pop())
+        .collect();
     let extra = opts.extra_alpha_seeds;
-    let unrelaxed: Vec<Option<FixedPoint>> = if N > 1 && extra > 0 {
-        (0..n * extra)
-            .into_par_iter()
-            .map(|idx| {
-                let (k, j) = (idx % n, idx / n + 1);
-                let theta = PI * (-0.5 + (k as f64 + 0.5) / n as f64);
-                let alpha = alpha_seed * (1.0 - j as f64 / (extra + 1) as f64);
-                let y0: [f64; N] = std::array::from_fn(|i| if i == ti { theta } else { alpha });
-                newton(map, y0, None, alpha_bounds, &opts.newton).ok()
-            })
-            .collect()
+    let unrelaxed = (0..if N > 1 { n * extra } else { 0 }).map(|idx| {
+        let (k, j) = (idx % n, idx / n + 1);
+        seed(k, alpha_seed * (1.0 - j as f64 / (extra + 1) as f64))
+    });
+    // Newton on P from the relaxed and the unrelaxed seeds in one batch, on Q from the grid.
+    let starts: Vec<[f64; N]> = relaxed.iter().copied().chain(unrelaxed).collect();
+    let newton_opts = &opts.newton;
+    let mut roots = newton_many(
+        map,
+        MapKind::Period,
+        &starts,
+        None,
+        alpha_bounds,
+        newton_opts,
+    );
+    let unrelaxed_roots = roots.split_off(relaxed.len());
+    let symmetric = if map.check_symmetric().is_ok() {
+        let kind = MapKind::SymmetricHalf;
+        newton_many(map, kind, &grid, None, alpha_bounds, newton_opts)
     } else {
         Vec::new()
     };
@@ -382,8 +478,8 @@ pub fn find_fixed_points<const N: usize, M: VectorField<N>, I: Integrator>(
     for r in roots
         .into_iter()
         .chain(symmetric)
-        .chain(unrelaxed)
-        .flatten()
+        .chain(unrelaxed_roots)
+        .filter_map(Result::ok)
     {
         let y: [f64; N] = std::array::from_fn(|i| r.state[i]);
         let dup = out.iter_mut().find(|q| {

@@ -32,11 +32,18 @@
 //! integrator tolerances we use, which would hide such multipliers and blur multipliers near
 //! 1 at the fold, while the variational equations give `Phi` to the integrator's relative
 //! tolerance in one run (instead of `N + 1`). Finite differences remain as a test oracle.
+//!
+//! **Many starts.** For a model with a [`LaneField`], [`StroboscopicMap::iterate_many`],
+//! [`StroboscopicMap::map_with_jacobian_many`] and
+//! [`StroboscopicMap::half_map_with_jacobian_many`] apply the map to many starts in one
+//! [`Integrator::integrate_many`] (the variational equations are a `LaneField` too), each
+//! start bit for bit what the one-start function gives.
 
 use super::error::AnalysisError;
 use crate::error::IntegrateError;
 use crate::integrate::{Integrator, Samples};
-use crate::model::{DomainViolation, LaneField, ShearProtocol, VectorField};
+use crate::model::lanes::{Real, LANES};
+use crate::model::{DomainViolation, LaneField, Lanes, ShearProtocol, VectorField};
 use nalgebra::Matrix2;
 use std::f64::consts::PI;
 
@@ -104,6 +111,87 @@ impl<const N: usize, M: LaneField<N>, I: Integrator> StroboscopicMap<'_, N, M, I
             })
             .collect()
     }
+
+    /// [`StroboscopicMap::map_with_jacobian`] from each of `starts`, in order, bit for bit the
+    /// same (the variational equations of all starts through [`Integrator::integrate_many`]).
+    pub fn map_with_jacobian_many(&self, starts: &[[f64; N]], p: usize) -> Vec<MapResult<N>> {
+        self.flow_with_jacobian_many(starts, p.max(1) as f64 * self.period)
+    }
+
+    /// [`StroboscopicMap::half_map_with_jacobian`] from each of `starts`, in order, bit for bit
+    /// the same. Fails with [`AnalysisError::NotSymmetric`] at non-zero mean shear.
+    pub fn half_map_with_jacobian_many(
+        &self,
+        starts: &[[f64; N]],
+    ) -> Result<Vec<MapResult<N>>, AnalysisError> {
+        self.check_symmetric()?;
+        let flows = self.flow_with_jacobian_many(starts, 0.5 / self.shear.frequency);
+        Ok(flows
+            .into_iter()
+            .map(|r| r.map(|f| self.reflect(f)))
+            .collect())
+    }
+
+    fn flow_with_jacobian_many(&self, starts: &[[f64; N]], stop: f64) -> Vec<MapResult<N>> {
+        match N {
+            1 => self.variational_many::<2>(starts, stop),
+            2 => self.variational_many::<6>(starts, stop),
+            _ => starts
+                .iter()
+                .map(|_| Err(unsupported_dimension::<N>()))
+                .collect(),
+        }
+    }
+
+    fn variational_many<const K: usize>(
+        &self,
+        starts: &[[f64; N]],
+        stop: f64,
+    ) -> Vec<MapResult<N>> {
+        let var = Variational::<N, M> { model: self.model };
+        let z0: Vec<[f64; K]> = starts.iter().map(tangent_start).collect();
+        self.method
+            .integrate_many::<K, _>(&var, 0.0, &z0, &[stop])
+            .into_iter()
+            .map(|sol| sol.map(|sol| tangent_split(&sol.y[0])))
+            .collect()
+    }
+}
+
+/// A map's image and Jacobian `(M(y), DM(y))`, or why the integration failed.
+pub type MapResult<const N: usize> = Result<([f64; N], [[f64; N]; N]), IntegrateError>;
+
+/// The variational equations are instantiated for one- and two-variable models only.
+fn unsupported_dimension<const N: usize>() -> IntegrateError {
+    IntegrateError::InvalidSetting {
+        field: "state dimension",
+        value: N.to_string(),
+        allowed: "1 or 2 (the variational equations are instantiated for the crate's models)",
+    }
+}
+
+/// `z0 = (y0, I)`: the start of the variational equations (`Phi` row-major).
+fn tangent_start<const N: usize, const K: usize>(y0: &[f64; N]) -> [f64; K] {
+    debug_assert_eq!(K, N + N * N);
+    std::array::from_fn(|i| {
+        if i < N {
+            y0[i]
+        } else {
+            let k = i - N;
+            if k / N == k % N {
+                1.0
+            } else {
+                0.0
+            }
+        }
+    })
+}
+
+/// `z = (y, Phi)` split into the state and the row-major `N x N` matrix `Phi`.
+fn tangent_split<const N: usize, const K: usize>(z: &[f64; K]) -> ([f64; N], [[f64; N]; N]) {
+    let y: [f64; N] = std::array::from_fn(|i| z[i]);
+    let jac: [[f64; N]; N] = std::array::from_fn(|r| std::array::from_fn(|c| z[N + r * N + c]));
+    (y, jac)
 }
 
 /// The stroboscopic map of one model under periodic shear (or its `m`-th iterate, see
@@ -166,13 +254,7 @@ impl<'a, const N: usize, M: VectorField<N>, I: Integrator> StroboscopicMap<'a, N
         y0: [f64; N],
     ) -> Result<([f64; N], [[f64; N]; N]), AnalysisError> {
         self.check_symmetric()?;
-        let (mut y, mut jac) = self.flow_with_jacobian(y0, 0.5 / self.shear.frequency)?;
-        let ti = self.theta_idx;
-        y[ti] = -y[ti];
-        for v in jac[ti].iter_mut() {
-            *v = -*v;
-        }
-        Ok((y, jac))
+        Ok(self.reflect(self.flow_with_jacobian(y0, 0.5 / self.shear.frequency)?))
     }
 
     /// `y0` followed by the states at `t = n T`, `n = 1..=periods` (so `periods + 1` states).
@@ -237,12 +319,7 @@ impl<'a, const N: usize, M: VectorField<N>, I: Integrator> StroboscopicMap<'a, N
         match N {
             1 => self.variational::<2>(y0, stop),
             2 => self.variational::<6>(y0, stop),
-            _ => Err(IntegrateError::InvalidSetting {
-                field: "state dimension",
-                value: N.to_string(),
-                allowed:
-                    "1 or 2 (the variational equations are instantiated for the crate's models)",
-            }),
+            _ => Err(unsupported_dimension::<N>()),
         }
     }
 
@@ -251,25 +328,21 @@ impl<'a, const N: usize, M: VectorField<N>, I: Integrator> StroboscopicMap<'a, N
         y0: [f64; N],
         stop: f64,
     ) -> Result<([f64; N], [[f64; N]; N]), IntegrateError> {
-        debug_assert_eq!(K, N + N * N);
         let var = Variational::<N, M> { model: self.model };
-        let z0: [f64; K] = std::array::from_fn(|i| {
-            if i < N {
-                y0[i]
-            } else {
-                let k = i - N;
-                if k / N == k % N {
-                    1.0
-                } else {
-                    0.0
-                }
-            }
-        });
-        let sol = self.method.integrate::<K, _>(&var, 0.0, z0, &[stop])?;
-        let z = sol.y[0];
-        let y: [f64; N] = std::array::from_fn(|i| z[i]);
-        let jac: [[f64; N]; N] = std::array::from_fn(|r| std::array::from_fn(|c| z[N + r * N + c]));
-        Ok((y, jac))
+        let sol = self
+            .method
+            .integrate::<K, _>(&var, 0.0, tangent_start(&y0), &[stop])?;
+        Ok(tangent_split(&sol.y[0]))
+    }
+
+    /// `R y` and `R J` with `R: theta -> -theta` (the half-period map from the flow).
+    fn reflect(&self, (mut y, mut jac): ([f64; N], [[f64; N]; N])) -> ([f64; N], [[f64; N]; N]) {
+        let ti = self.theta_idx;
+        y[ti] = -y[ti];
+        for v in jac[ti].iter_mut() {
+            *v = -*v;
+        }
+        (y, jac)
     }
 
     /// `D P^p(y0)` by central differences with step `h` (a test oracle for
@@ -313,16 +386,7 @@ impl<const N: usize, const K: usize, M: VectorField<N>> VectorField<K> for Varia
     #[inline(always)]
     fn rhs(&self, t: f64, z: &[f64; K]) -> [f64; K] {
         let y: [f64; N] = std::array::from_fn(|i| z[i]);
-        let v = self.model.rhs(t, &y);
-        let j = self.model.jacobian(t, &y);
-        std::array::from_fn(|i| {
-            if i < N {
-                v[i]
-            } else {
-                let (r, c) = ((i - N) / N, (i - N) % N);
-                (0..N).map(|k| j[r][k] * z[N + k * N + c]).sum()
-            }
-        })
+        tangent(self.model.rhs(t, &y), self.model.jacobian(t, &y), z)
     }
 
     fn jacobian(&self, t: f64, z: &[f64; K]) -> [[f64; K]; K] {
@@ -370,6 +434,59 @@ impl<const N: usize, const K: usize, M: VectorField<N>> VectorField<K> for Varia
     fn shear(&self) -> Option<ShearProtocol> {
         self.model.shear()
     }
+}
+
+/// The variational equations on lanes: the model's [`LaneField::rhs_lanes`] and
+/// [`LaneField::jacobian_lanes`] and the same `tangent` formula, so each lane has the bits
+/// of [`VectorField::rhs`].
+impl<const N: usize, const K: usize, M: LaneField<N>> LaneField<K> for Variational<'_, N, M> {
+    #[inline(always)]
+    fn rhs_lanes(&self, t: Lanes, z: &[Lanes; K]) -> [Lanes; K] {
+        let y: [Lanes; N] = std::array::from_fn(|i| z[i]);
+        tangent(
+            self.model.rhs_lanes(t, &y),
+            self.model.jacobian_lanes(t, &y),
+            z,
+        )
+    }
+
+    #[inline(always)]
+    fn outside_lanes(&self, z: &[Lanes; K]) -> [bool; LANES] {
+        if K != N + N * N {
+            return [true; LANES];
+        }
+        let y: [Lanes; N] = std::array::from_fn(|i| z[i]);
+        let mut out = self.model.outside_lanes(&y);
+        for (l, o) in out.iter_mut().enumerate() {
+            *o |= !z.iter().all(|x| x.0[l].is_finite());
+        }
+        out
+    }
+}
+
+/// `dz/dt = (v, J Phi)` for `z = (y, Phi)`, `Phi` row-major: entry `(r, c)` is
+/// `sum_k J[r][k] Phi[k][c]`, summed from the `k = 0` term (bit for bit `Iterator::sum`, which
+/// starts from `-0.0`), on one `f64` or on lanes.
+#[inline(always)]
+fn tangent<T: Real, const N: usize, const K: usize>(
+    v: [T; N],
+    j: [[T; N]; N],
+    z: &[T; K],
+) -> [T; K] {
+    let mut out = [T::from(0.0); K];
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = if i < N {
+            v[i]
+        } else {
+            let (r, c) = ((i - N) / N, (i - N) % N);
+            let mut sum = j[r][0] * z[N + c];
+            for k in 1..N {
+                sum = sum + j[r][k] * z[N + k * N + c];
+            }
+            sum
+        };
+    }
+    out
 }
 
 /// A row-major `[[f64; N]; N]` (how models return Jacobians) with `N = 2` as nalgebra's

@@ -33,6 +33,12 @@ use crate::parallel::*;
 /// stay busy while its trajectories end at different times.
 pub const STARTS_PER_TASK: usize = 4 * LANES;
 
+/// Fewer starts than this run one after another through [`super::explicit::solve`] rather than
+/// in a lane group: an attempt on all [`LANES`] lanes costs about what four one-trajectory
+/// attempts cost (the lane kernel is 1.4-2.4x faster than one by one on eight starts,
+/// `vesicle bench batch`), so a group with fewer busy lanes loses. The result is the same.
+pub const MIN_LANE_STARTS: usize = LANES / 2;
+
 /// One result per start, in input order: what [`super::explicit::solve`] returns for it.
 pub type BatchResult<const N: usize> = Vec<Result<Solution<N>, IntegrateError>>;
 
@@ -45,6 +51,12 @@ pub fn solve_batch<P: EmbeddedPair, const N: usize, M: LaneField<N>>(
     stops: &[f64],
     c: &Control,
 ) -> BatchResult<N> {
+    if starts.len() < MIN_LANE_STARTS {
+        return starts
+            .iter()
+            .map(|y0| super::explicit::solve::<P, N, M>(model, t0, *y0, stops, c))
+            .collect();
+    }
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2 (checked just above), the only requirement of `lanes_avx2`.

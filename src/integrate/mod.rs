@@ -28,7 +28,8 @@
 //! **Batches.** [`Integrator::integrate_many`] integrates many starts of one model over the
 //! same stops, each bit for bit what [`Integrator::integrate`] gives it; our explicit pairs
 //! run them eight per step attempt, each lane with its own step size and controller
-//! ([`batch`]; the attractor search and [`crate::scene::Scene::run_batch`] use it).
+//! ([`batch`]; the attractor search, the fixed-point search's Newton runs and
+//! [`crate::scene::Scene::run_batch`] use it).
 //!
 //! Failures are [`IntegrateError`]s that say where and why; no integrator ever returns a
 //! non-finite state or one outside the model's domain.

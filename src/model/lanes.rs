@@ -258,6 +258,21 @@ pub trait LaneField<const N: usize>: VectorField<N> {
         }
         out
     }
+    /// The Jacobian `J[i][j] = d v_i / d y_j` ([`VectorField::jacobian`]) in every lane (for
+    /// the variational equations of the stroboscopic map on lanes).
+    #[inline(always)]
+    fn jacobian_lanes(&self, t: Lanes, y: &[Lanes; N]) -> [[Lanes; N]; N] {
+        let mut out = [[Lanes::splat(0.0); N]; N];
+        for l in 0..LANES {
+            let j = self.jacobian(t.0[l], &std::array::from_fn(|n| y[n].0[l]));
+            for r in 0..N {
+                for c in 0..N {
+                    out[r][c].0[l] = j[r][c];
+                }
+            }
+        }
+        out
+    }
     /// Which lanes' states are outside the model's domain.
     #[inline(always)]
     fn outside_lanes(&self, y: &[Lanes; N]) -> [bool; LANES] {
@@ -333,8 +348,8 @@ mod tests {
         }
     }
 
-    /// Every lane of `rhs_lanes` / `outside_lanes` is the scalar `rhs` / `domain_violation`
-    /// bit for bit, for both shape families (the paper's fit, whose `f2` skips its `exp` at
+    /// Every lane of `rhs_lanes` / `jacobian_lanes` / `outside_lanes` is the scalar `rhs` /
+    /// `jacobian` / `domain_violation` bit for bit, for both shape families (the paper's fit, whose `f2` skips its `exp` at
     /// small alpha, and the ellipsoid family), inside and outside the domain, with steady and
     /// oscillatory shear, and for the fixed-shape defaults.
     #[test]
@@ -360,12 +375,22 @@ mod tests {
                     }))
                 });
                 let v = m.rhs_lanes(t, &y);
+                let jac = m.jacobian_lanes(t, &y);
                 let out = m.outside_lanes(&y);
                 for l in 0..LANES {
                     let yl: [f64; N] = std::array::from_fn(|n| y[n].0[l]);
                     let e = m.rhs(t.0[l], &yl);
+                    let ej = m.jacobian(t.0[l], &yl);
                     for n in 0..N {
                         assert_eq!(v[n].0[l].to_bits(), e[n].to_bits(), "lane {l} at {yl:?}");
+                        for c in 0..N {
+                            let (got, want) = (jac[n][c].0[l], ej[n][c]);
+                            assert_eq!(
+                                got.to_bits(),
+                                want.to_bits(),
+                                "J[{n}][{c}] lane {l} at {yl:?}"
+                            );
+                        }
                     }
                     assert_eq!(out[l], m.domain_violation(&yl).is_some());
                 }

@@ -20,6 +20,7 @@ pub mod trig;
 
 pub use clock::{Clock, Clocked};
 pub use geometry::EllipsoidFamily;
+use lanes::LANES;
 pub use lanes::{LaneField, Lanes};
 pub use shape::{PaperFitV09, ShapeFunctions, WithSlope};
 pub use shear::ShearProtocol;
@@ -315,6 +316,37 @@ impl<S: ShapeFunctions> LaneField<2> for Deformable<S> {
         [
             wall * (Lanes::splat(self.relax) * s + gamma * Lanes::splat(self.coupling) * sin2),
             Lanes::splat(0.5) * gamma * (b * cos2 - Lanes::splat(1.0)),
+        ]
+    }
+
+    /// [`VectorField::jacobian`] on lanes: the shear rate and `sin 2theta`, `cos 2theta` on
+    /// lanes, `B` and the restoring force with their slopes lane by lane, the rest lane-wise
+    /// in the scalar order.
+    #[inline(always)]
+    fn jacobian_lanes(&self, t: Lanes, y: &[Lanes; 2]) -> [[Lanes; 2]; 2] {
+        let [alpha, theta] = *y;
+        let gamma = lanes::shear_rate(&self.shear, t);
+        let (sin2, cos2) = lanes::sin_cos(Lanes::splat(2.0) * theta);
+        let [mut b, mut db, mut s, mut ds] = [Lanes::splat(0.0); 4];
+        for l in 0..LANES {
+            let bl = tumbling_factor(&self.shape, self.viscosities, alpha.0[l]);
+            let sl = self.shape.restoring_force(alpha.0[l]);
+            (b.0[l], db.0[l], s.0[l], ds.0[l]) = (bl.value, bl.slope, sl.value, sl.slope);
+        }
+        let inv = Lanes::splat(self.inv_alpha_max2);
+        let wall = Lanes::splat(1.0) - alpha * alpha * inv;
+        let dwall = Lanes::splat(-2.0) * alpha * inv;
+        let (relax, coupling) = (Lanes::splat(self.relax), Lanes::splat(self.coupling));
+        let drive = relax * s + gamma * coupling * sin2;
+        [
+            [
+                dwall * drive + wall * relax * ds,
+                wall * Lanes::splat(2.0) * gamma * coupling * cos2,
+            ],
+            [
+                Lanes::splat(0.5) * gamma * db * cos2,
+                gamma.map(|g| -g) * b * sin2,
+            ],
         ]
     }
 }

@@ -231,7 +231,7 @@ fn unconverged_note<M, I>(
     map: &StroboscopicMap<'_, 2, M, I>,
 ) -> String
 where
-    M: vesicle_ks::model::VectorField<2>,
+    M: vesicle_ks::model::LaneField<2>,
     I: vesicle_ks::integrate::Integrator,
 {
     let opts = SearchOptions {
