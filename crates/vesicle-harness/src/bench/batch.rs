@@ -15,6 +15,8 @@ use serde::Serialize;
 use vesicle_ks::analysis::attractors::{
     converge, converge_many, initial_angles, initial_state, ConvergenceOptions,
 };
+use vesicle_ks::analysis::fixed_points::{newton_many, newton_map, MapKind, NewtonOptions};
+use vesicle_ks::analysis::fold::alpha_bounds;
 use vesicle_ks::analysis::strobe::StroboscopicMap;
 use vesicle_ks::integrate::{registry, Method};
 use vesicle_ks::scene::{InitialSpec, Scene};
@@ -71,8 +73,9 @@ pub struct BatchReport {
     pub rows: Vec<BatchRow>,
     /// Whether our three ways gave the same final angles bit for bit.
     pub bit_identical: bool,
-    /// The attractor search, one start after another against lane batches.
-    pub attractors: Vec<AttractorRow>,
+    /// The analyses (attractor search, fixed-point Newton), one start after another against
+    /// lane batches.
+    pub analyses: Vec<AnalysisRow>,
 }
 
 /// The initial angles of the batch: `n` evenly spaced in `[-pi/2, pi/2)`.
@@ -143,7 +146,8 @@ pub fn time_batch(
 }
 
 /// Runs the batch of `n` starts of `scene` at `method`: ours three ways, then each peer; then
-/// the attractor search of each of `searches` (name, scene, initial angles) both ways.
+/// the analyses of each of `searches` (name, scene, initial angles) both ways
+/// ([`analysis_rows`]).
 pub fn run(
     scene: &Scene,
     n: usize,
@@ -210,12 +214,12 @@ pub fn run(
                 .collect()
         };
     }
-    let attractors = searches
-        .iter()
-        .map(|(name, s, k)| attractor_search(s, name, *k))
-        .collect::<Result<_, _>>()?;
+    let mut analyses = Vec::new();
+    for (name, s, k) in searches {
+        analyses.extend(analysis_rows(s, name, *k)?);
+    }
     Ok(BatchReport {
-        attractors,
+        analyses,
         starts: n,
         method: format!("{method:?}"),
         load_average_before: load_before,
@@ -326,11 +330,12 @@ impl BatchReport {
             f(self.lanes(1).zip(self.lanes(2)).map(|(a, b)| a / b), 2),
             if self.bit_identical { "yes" } else { "**no**" }
         );
-        if !self.attractors.is_empty() {
-            md += "\n## The attractor search (`find_attractors`), one thread\n\nEach start converges in chunks of 25 periods (the analyses' dop853 at rtol 1e-10); one start after another (`converge`) against all open starts together in lane groups (`converge_many`). Minimum of 5 runs.\n\n| scene | starts | one by one (s) | lane groups (s) | speed-up | same outcomes, bit for bit |\n|---|---|---|---|---|---|\n";
-            for a in &self.attractors {
+        if !self.analyses.is_empty() {
+            md += "\n## The analyses, one thread\n\nThe analyses' dop853 at rtol 1e-10, from the same initial angles. Attractor search (`find_attractors`): each start converges in chunks of 25 periods, one start after another (`converge`) against all open starts together in lane groups (`converge_many`). Fixed-point Newton (`find_fixed_points`): Newton on the period map with the variational equations, `newton_map` start after start against `newton_many` (one batch of the open starts per iteration). Minimum of 5 runs.\n\n| analysis | scene | starts | one by one (s) | lane groups (s) | speed-up | same outcomes, bit for bit |\n|---|---|---|---|---|---|---|\n";
+            for a in &self.analyses {
                 md += &format!(
-                    "| {} | {} | {:.3} | {:.3} | {:.2} | {} |\n",
+                    "| {} | {} | {} | {:.3} | {:.3} | {:.2} | {} |\n",
+                    a.analysis,
                     a.scene,
                     a.starts,
                     a.one_by_one_s,
@@ -344,10 +349,13 @@ impl BatchReport {
     }
 }
 
-/// The attractor search's side-by-side row: [`converge`] start after start against
-/// [`converge_many`] (lane batches), on one thread, same outcomes required.
+/// One analysis's side-by-side row: its starts one after another against all of them in lane
+/// batches, on one thread, same outcomes required.
 #[derive(Debug, Clone, Serialize)]
-pub struct AttractorRow {
+pub struct AnalysisRow {
+    /// What was timed: `"attractor search"` ([`converge`] against [`converge_many`]) or
+    /// `"fixed-point Newton"` ([`newton_map`] against [`newton_many`]).
+    pub analysis: &'static str,
     /// The scene the search ran on (its flow, vesicle and initial alpha).
     pub scene: String,
     /// Initial angles.
@@ -360,17 +368,30 @@ pub struct AttractorRow {
     pub identical: bool,
 }
 
-/// Times the attractor search of `scene` from `n` initial angles with the analyses' method
-/// ([`vesicle_ks::integrate::registry::analysis`]), both ways, on a one-thread pool.
-pub fn attractor_search(scene: &Scene, name: &str, n: usize) -> Result<AttractorRow, BenchError> {
+/// Times two analyses of `scene` from `n` initial angles at the scene's initial alpha with the
+/// analyses' method ([`vesicle_ks::integrate::registry::analysis`]), both ways, on a
+/// one-thread pool: the attractor search, and the fixed-point search's Newton runs on the
+/// period map (the variational equations, six components, in lanes).
+pub fn analysis_rows(scene: &Scene, name: &str, n: usize) -> Result<Vec<AnalysisRow>, BenchError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
         .map_err(BenchError::pool(1))?;
     let method = registry::analysis();
     let opts = ConvergenceOptions::default();
+    let newton = NewtonOptions::default();
+    let (kind, bounds) = (MapKind::Period, alpha_bounds());
     let alpha = scene.spec().initial.alpha.unwrap_or(f64::NAN);
-    let (t_one, t_lanes, identical) = vesicle_ks::with_model!(scene, |model, _y0| {
+    let min = |t: Result<Timing, f64>| t.map_or_else(|w| w, |t| t.min);
+    let row = |analysis, (one, many, identical)| AnalysisRow {
+        analysis,
+        scene: name.into(),
+        starts: n,
+        one_by_one_s: one,
+        lanes_s: many,
+        identical,
+    };
+    vesicle_ks::with_model!(scene, |model, _y0| {
         let map = StroboscopicMap::new(model, &method)?;
         let starts: Vec<_> = initial_angles(n)
             .iter()
@@ -387,14 +408,29 @@ pub fn attractor_search(scene: &Scene, name: &str, n: usize) -> Result<Attractor
         let (many, b) = time_repeated(0.0, 3, f64::INFINITY, || {
             pool.install(|| converge_many(&map, &starts, &opts, &|| {}))
         });
-        let min = |t: Result<Timing, f64>| t.map_or_else(|w| w, |t| t.min);
-        (min(one), min(many), a == b)
-    });
-    Ok(AttractorRow {
-        scene: name.into(),
-        starts: n,
-        one_by_one_s: t_one,
-        lanes_s: t_lanes,
-        identical,
+        let search = (min(one), min(many), a == b);
+        // Newton's outcomes compared through their debug form: every float of a root or a
+        // failure printed to round-trip precision.
+        let (one, a) = time_repeated(0.0, 3, f64::INFINITY, || {
+            pool.install(|| {
+                starts
+                    .iter()
+                    .map(|y0| format!("{:?}", newton_map(&map, kind, *y0, None, bounds, &newton)))
+                    .collect::<Vec<_>>()
+            })
+        });
+        let (many, b) = time_repeated(0.0, 3, f64::INFINITY, || {
+            pool.install(|| {
+                newton_many(&map, kind, &starts, None, bounds, &newton)
+                    .iter()
+                    .map(|r| format!("{r:?}"))
+                    .collect::<Vec<_>>()
+            })
+        });
+        let fixed = (min(one), min(many), a == b);
+        Ok(vec![
+            row("attractor search", search),
+            row("fixed-point Newton", fixed),
+        ])
     })
 }
