@@ -1,6 +1,7 @@
 //! `run` and `run_many`: integrate scenes with the GIL released. A batch runs on a local rayon
-//! pool; each scene is integrated independently, so the results (in input order) are the same
-//! bits for any number of threads.
+//! pool; each scene's results (in input order) are the bits of its own run for any number of
+//! threads, including the scenes that differ only in their initial condition, which run
+//! together in lane groups ([`run_all`]).
 
 use crate::errors::{guard, integrate_error, work_error, work_limit, AccuracyWarning, Panic};
 use crate::scene::PyScene;
@@ -9,9 +10,11 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyList;
 use rayon::prelude::*;
+use std::collections::HashMap;
 use vesicle_ks::error::IntegrateError;
+use vesicle_ks::integrate::batch::MIN_LANE_STARTS;
 use vesicle_ks::scene::accuracy::{self, Accuracy};
-use vesicle_ks::scene::{Scene, Trajectory};
+use vesicle_ks::scene::{InitialSpec, Scene, Trajectory};
 
 /// A run and its error estimate, or its failure with the advice of
 /// [`accuracy::instability_hint`].
@@ -21,7 +24,13 @@ type Outcome =
 /// Runs `scene` and, when `check`, its accuracy check ([`accuracy::estimate`]), exactly as
 /// `vesicle run` does; a failure carries the instability advice the CLI appends.
 fn run_checked(scene: &Scene, check: bool) -> Outcome {
-    guard(|| match scene.run() {
+    guard(|| scene.run()).and_then(|run| checked(scene, run, check))
+}
+
+/// Finishes a run as [`run_checked`] does: the accuracy check when `check`, the instability
+/// advice on a failure.
+fn checked(scene: &Scene, run: Result<Trajectory, IntegrateError>, check: bool) -> Outcome {
+    guard(|| match run {
         Ok(traj) => {
             let acc = check.then(|| accuracy::estimate(scene, &traj));
             Ok((traj, acc))
@@ -31,6 +40,73 @@ fn run_checked(scene: &Scene, check: bool) -> Outcome {
             Err((e, hint))
         }
     })
+}
+
+/// One unit of [`run_all`]'s work: a scene alone, or scenes equal but for their initial
+/// condition.
+enum Task {
+    One(usize),
+    Starts(Vec<usize>),
+}
+
+/// [`run_checked`] for every scene, in input order (call it with the GIL released). Scenes
+/// that differ only in their initial condition (an ensemble of starts made from one template)
+/// run together, at least [`MIN_LANE_STARTS`] of them, through [`Scene::run_batch`]: lane
+/// groups for our explicit pairs, and each scene exactly the trajectory of its own run
+/// (the kernel's batch property test), so only `stats["wall_seconds"]` can tell. The accuracy
+/// checks stay per scene.
+fn run_all(scenes: &[&Scene], check: bool) -> Vec<Outcome> {
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    let mut by_template: HashMap<String, usize> = HashMap::new();
+    for (i, scene) in scenes.iter().enumerate() {
+        let mut template = scene.spec().clone();
+        template.initial = InitialSpec {
+            alpha: None,
+            theta: 0.0,
+        };
+        let g = *by_template
+            .entry(template.canonical_json())
+            .or_insert_with(|| {
+                groups.push(Vec::new());
+                groups.len() - 1
+            });
+        groups[g].push(i);
+    }
+    let tasks: Vec<Task> = groups
+        .into_iter()
+        .flat_map(|g| {
+            if g.len() >= MIN_LANE_STARTS {
+                vec![Task::Starts(g)]
+            } else {
+                g.into_iter().map(Task::One).collect()
+            }
+        })
+        .collect();
+    let mut out: Vec<Option<Outcome>> = scenes.iter().map(|_| None).collect();
+    let done: Vec<Vec<(usize, Outcome)>> = tasks
+        .par_iter()
+        .map(|task| match task {
+            Task::One(i) => vec![(*i, run_checked(scenes[*i], check))],
+            Task::Starts(g) => {
+                let template = scenes[g[0]];
+                let starts: Vec<InitialSpec> =
+                    g.iter().map(|&i| scenes[i].spec().initial).collect();
+                match guard(|| template.run_batch(template.method(), &starts)) {
+                    Ok(runs) => g
+                        .par_iter()
+                        .zip(runs)
+                        .map(|(&i, run)| (i, checked(scenes[i], run, check)))
+                        .collect(),
+                    Err(panic) => g.iter().map(|&i| (i, Err(panic.clone()))).collect(),
+                }
+            }
+        })
+        .collect();
+    for (i, outcome) in done.into_iter().flatten() {
+        out[i] = Some(outcome);
+    }
+    // Every index is in exactly one task.
+    out.into_iter().flatten().collect()
 }
 
 /// The Python result of an [`Outcome`]: the trajectory (its accuracy warnings issued as
@@ -100,8 +176,10 @@ pub fn run(
 
 /// Integrate many scenes in parallel on a local pool of `threads` worker threads (None: one
 /// per available core) with the GIL released. Results are in input order and bit-identical
-/// for any thread count (each scene is integrated on its own; only stats['wall_seconds']
-/// varies).
+/// for any thread count (each scene's numbers are those of its own run; only
+/// stats['wall_seconds'] varies). Scenes that differ only in their initial condition (four
+/// or more) are integrated together, several trajectories per step attempt, with the same
+/// numbers to the last bit.
 ///
 /// Every scene is validated, and its work bounded by max_work (as for run()), before anything
 /// runs: an invalid one raises ValueError naming its index (`scenes[3]: invalid scene field
@@ -159,14 +237,7 @@ pub fn run_many<'py>(
         .num_threads(threads)
         .build()
         .map_err(|e| PyRuntimeError::new_err(format!("cannot start {threads} threads: {e}")))?;
-    let outcomes: Vec<Outcome> = py.detach(|| {
-        pool.install(|| {
-            kernel
-                .par_iter()
-                .map(|scene| run_checked(scene, accuracy))
-                .collect()
-        })
-    });
+    let outcomes: Vec<Outcome> = py.detach(|| pool.install(|| run_all(&kernel, accuracy)));
     let out = PyList::empty(py);
     for (i, (outcome, scene)) in outcomes.into_iter().zip(&objects).enumerate() {
         let outcome = Ok(outcome?); // a panic in the kernel (a bug) raises at once

@@ -175,6 +175,20 @@ def test_run_many_equals_run_for_any_thread_count():
             assert_same_trajectory(a, b)
 
 
+def test_run_many_of_starts_equals_run():
+    # ten starts of one template run together in lane groups (dop853) or one by one (rk4):
+    # each must be its own run to the last bit, accuracy estimate included
+    for integrator in ({"method": "dop853", "rtol": 1e-8, "atol": 1e-10}, {"method": "rk4", "dt": 0.01}):
+        scenes = [scene_dict(initial__theta=0.3 * k - 1.2, initial__alpha=0.05 + 0.02 * k) for k in range(10)]
+        for s in scenes:
+            s["integrator"] = integrator
+        single = [vesicle_ks.run(s) for s in scenes]
+        for threads in (1, 2):
+            batch = vesicle_ks.run_many(scenes, threads=threads)
+            for a, b in zip(single, batch):
+                assert_same_trajectory(a, b)
+
+
 def test_run_many_accepts_any_iterable_of_scene_likes():
     dicts = [scene_dict(initial__theta=0.1 * k) for k in range(5)]
     out = vesicle_ks.run_many(iter(dicts), threads=2)
