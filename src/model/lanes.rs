@@ -88,6 +88,8 @@ pub trait Real:
     fn max(self, o: Self) -> Self;
     /// `sqrt x`.
     fn sqrt(self) -> Self;
+    /// `exp x` (libm's, on every lane).
+    fn exp(self) -> Self;
     /// A mask with no lane set.
     fn none() -> Self::Mask;
     /// Lane-wise `a | b`.
@@ -113,6 +115,10 @@ impl Real for f64 {
     #[inline(always)]
     fn sqrt(self) -> Self {
         f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn exp(self) -> Self {
+        f64::exp(self)
     }
     #[inline(always)]
     fn none() -> bool {
@@ -153,6 +159,10 @@ impl Real for Lanes {
     #[inline(always)]
     fn sqrt(self) -> Self {
         self.map(f64::sqrt)
+    }
+    #[inline(always)]
+    fn exp(self) -> Self {
+        exp(self)
     }
     #[inline(always)]
     fn none() -> [bool; LANES] {
@@ -349,8 +359,9 @@ mod tests {
     }
 
     /// Every lane of `rhs_lanes` / `jacobian_lanes` / `outside_lanes` is the scalar `rhs` /
-    /// `jacobian` / `domain_violation` bit for bit, for both shape families (the paper's fit, whose `f2` skips its `exp` at
-    /// small alpha, and the ellipsoid family), inside and outside the domain, with steady and
+    /// `jacobian` / `domain_violation` bit for bit, for both shape families (the paper's fit,
+    /// whose `f2` skips its `exp` at small alpha, and the ellipsoid family, also with membrane
+    /// viscosity), inside and outside the domain, with steady and
     /// oscillatory shear, and for the fixed-shape defaults.
     #[test]
     fn lane_rhs_is_the_scalar_rhs_per_lane() {
@@ -410,7 +421,10 @@ mod tests {
         ] {
             check(&Deformable::new(PaperFitV09, v, shear), 1);
             let family = EllipsoidFamily::new(0.9).unwrap();
-            check(&Deformable::new(family, v, shear), 2);
+            check(&Deformable::new(family.clone(), v, shear), 2);
+            // membrane viscosity: the family's f3 enters B and its slope
+            let with_mb = Viscosities { eta_mb: 0.4, ..v };
+            check(&Deformable::new(family, with_mb, shear), 4);
             check(&FixedShape::jeffery(&PaperFitV09, shear), 3);
         }
     }

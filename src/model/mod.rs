@@ -20,8 +20,8 @@ pub mod trig;
 
 pub use clock::{Clock, Clocked};
 pub use geometry::EllipsoidFamily;
-use lanes::LANES;
 pub use lanes::{LaneField, Lanes};
+use lanes::{Real, LANES};
 pub use shape::{PaperFitV09, ShapeFunctions, WithSlope};
 pub use shear::ShearProtocol;
 
@@ -40,23 +40,37 @@ pub struct Viscosities {
 /// `f0 = (1 - alpha^2)/(1 + alpha^2)` and its derivative.
 #[inline(always)]
 pub fn f0(alpha: f64) -> WithSlope {
+    let (value, slope) = f0_on(alpha);
+    WithSlope { value, slope }
+}
+
+/// [`f0`] on one `f64` or on lanes.
+#[inline(always)]
+fn f0_on<T: Real>(alpha: T) -> (T, T) {
     let a2 = alpha * alpha;
-    let den = 1.0 + a2;
-    WithSlope {
-        value: (1.0 - a2) / den,
-        slope: -4.0 * alpha / (den * den),
-    }
+    let den = T::from(1.0) + a2;
+    (
+        (T::from(1.0) - a2) / den,
+        T::from(-4.0) * alpha / (den * den),
+    )
 }
 
 /// `f1 = 2 alpha/(1 - alpha^2)` and its derivative.
 #[inline(always)]
 pub fn f1(alpha: f64) -> WithSlope {
+    let (value, slope) = f1_on(alpha);
+    WithSlope { value, slope }
+}
+
+/// [`f1`] on one `f64` or on lanes.
+#[inline(always)]
+fn f1_on<T: Real>(alpha: T) -> (T, T) {
     let a2 = alpha * alpha;
-    let den = 1.0 - a2;
-    WithSlope {
-        value: 2.0 * alpha / den,
-        slope: 2.0 * (1.0 + a2) / (den * den),
-    }
+    let den = T::from(1.0) - a2;
+    (
+        T::from(2.0) * alpha / den,
+        T::from(2.0) * (T::from(1.0) + a2) / (den * den),
+    )
 }
 
 /// `A1 = 30 / (32 + 23 eta_in + 16 eta_mb)`, the shear coupling of Eq. (5).
@@ -81,32 +95,62 @@ pub fn tumbling_factor<S: ShapeFunctions + ?Sized>(
     v: Viscosities,
     alpha: f64,
 ) -> WithSlope {
-    let f0 = f0(alpha);
-    let f1 = f1(alpha);
     let f2 = shape.f2(alpha);
-    // D = 1 + f2 (eta_in - 1) + f2 f3 eta_mb
-    let (d, dd) = if v.eta_mb == 0.0 {
-        (
-            1.0 + f2.value * (v.eta_in - 1.0),
-            f2.slope * (v.eta_in - 1.0),
-        )
-    } else {
-        let f3 = shape.f3(alpha).unwrap_or(WithSlope {
-            value: f64::NAN,
-            slope: f64::NAN,
-        });
-        (
-            1.0 + f2.value * (v.eta_in - 1.0) + f2.value * f3.value * v.eta_mb,
-            f2.slope * (v.eta_in - 1.0) + (f2.slope * f3.value + f2.value * f3.slope) * v.eta_mb,
-        )
+    let f3 = (v.eta_mb != 0.0).then(|| {
+        shape
+            .f3(alpha)
+            .map_or((f64::NAN, f64::NAN), |f| (f.value, f.slope))
+    });
+    let (value, slope) = tumbling_on(v, f0_on(alpha), f1_on(alpha), (f2.value, f2.slope), f3);
+    WithSlope { value, slope }
+}
+
+/// [`tumbling_factor`] in every lane, bit for bit: `f0`, `f1` and (for the paper's fit) `f2`
+/// on lanes, `f3` lane by lane.
+#[inline(always)]
+pub fn tumbling_factor_lanes<S: ShapeFunctions + ?Sized>(
+    shape: &S,
+    v: Viscosities,
+    alpha: Lanes,
+) -> (Lanes, Lanes) {
+    let f3 = (v.eta_mb != 0.0).then(|| {
+        let (mut value, mut slope) = (alpha, alpha);
+        for l in 0..LANES {
+            let f = shape
+                .f3(alpha.0[l])
+                .map_or((f64::NAN, f64::NAN), |f| (f.value, f.slope));
+            (value.0[l], slope.0[l]) = f;
+        }
+        (value, slope)
+    });
+    tumbling_on(v, f0_on(alpha), f1_on(alpha), shape.f2_lanes(alpha), f3)
+}
+
+/// Eq. (4) and its slope from `(value, slope)` of `f0`, `f1`, `f2` and (when `eta_mb > 0`)
+/// `f3`: `D = 1 + f2 (eta_in - 1) + f2 f3 eta_mb`, `B = f0 (f1 + 1/(f1 D))`.
+#[inline(always)]
+fn tumbling_on<T: Real>(
+    v: Viscosities,
+    f0: (T, T),
+    f1: (T, T),
+    f2: (T, T),
+    f3: Option<(T, T)>,
+) -> (T, T) {
+    let eta_in1 = T::from(v.eta_in - 1.0);
+    let (d, dd) = match f3 {
+        None => (T::from(1.0) + f2.0 * eta_in1, f2.1 * eta_in1),
+        Some(f3) => {
+            let eta_mb = T::from(v.eta_mb);
+            (
+                T::from(1.0) + f2.0 * eta_in1 + f2.0 * f3.0 * eta_mb,
+                f2.1 * eta_in1 + (f2.1 * f3.0 + f2.0 * f3.1) * eta_mb,
+            )
+        }
     };
-    let inv = 1.0 / (f1.value * d);
-    let inner = f1.value + inv;
-    let d_inner = f1.slope - inv * inv * (f1.slope * d + f1.value * dd);
-    WithSlope {
-        value: f0.value * inner,
-        slope: f0.slope * inner + f0.value * d_inner,
-    }
+    let inv = T::from(1.0) / (f1.0 * d);
+    let inner = f1.0 + inv;
+    let d_inner = f1.1 - inv * inv * (f1.1 * d + f1.0 * dd);
+    (f0.0 * inner, f0.1 * inner + f0.0 * d_inner)
 }
 
 /// `B(alpha)` alone, for the right-hand side: Eq. (4) brought onto one fraction,
@@ -320,19 +364,15 @@ impl<S: ShapeFunctions> LaneField<2> for Deformable<S> {
     }
 
     /// [`VectorField::jacobian`] on lanes: the shear rate and `sin 2theta`, `cos 2theta` on
-    /// lanes, `B` and the restoring force with their slopes lane by lane, the rest lane-wise
-    /// in the scalar order.
+    /// lanes, `B` and the restoring force with their slopes by [`tumbling_factor_lanes`] and
+    /// [`ShapeFunctions::restoring_force_lanes`], the rest lane-wise in the scalar order.
     #[inline(always)]
     fn jacobian_lanes(&self, t: Lanes, y: &[Lanes; 2]) -> [[Lanes; 2]; 2] {
         let [alpha, theta] = *y;
         let gamma = lanes::shear_rate(&self.shear, t);
         let (sin2, cos2) = lanes::sin_cos(Lanes::splat(2.0) * theta);
-        let [mut b, mut db, mut s, mut ds] = [Lanes::splat(0.0); 4];
-        for l in 0..LANES {
-            let bl = tumbling_factor(&self.shape, self.viscosities, alpha.0[l]);
-            let sl = self.shape.restoring_force(alpha.0[l]);
-            (b.0[l], db.0[l], s.0[l], ds.0[l]) = (bl.value, bl.slope, sl.value, sl.slope);
-        }
+        let (b, db) = tumbling_factor_lanes(&self.shape, self.viscosities, alpha);
+        let (s, ds) = self.shape.restoring_force_lanes(alpha);
         let inv = Lanes::splat(self.inv_alpha_max2);
         let wall = Lanes::splat(1.0) - alpha * alpha * inv;
         let dwall = Lanes::splat(-2.0) * alpha * inv;

@@ -42,9 +42,32 @@ pub trait ShapeFunctions: Debug + Send + Sync {
     fn f2_value_lanes(&self, alpha: Lanes) -> Lanes {
         alpha.map(|a| self.f2_value(a))
     }
+    /// `(S, dS/d alpha)` ([`ShapeFunctions::restoring_force`]) in every lane, bit for bit
+    /// (the default: lane by lane).
+    #[inline(always)]
+    fn restoring_force_lanes(&self, alpha: Lanes) -> (Lanes, Lanes) {
+        lane_by_lane(alpha, |a| self.restoring_force(a))
+    }
+    /// `(f2, df2/d alpha)` ([`ShapeFunctions::f2`]) in every lane, bit for bit (the default:
+    /// lane by lane).
+    #[inline(always)]
+    fn f2_lanes(&self, alpha: Lanes) -> (Lanes, Lanes) {
+        lane_by_lane(alpha, |a| self.f2(a))
+    }
     /// `f3(alpha) = 0.5 E_s R_0 / (f1^2 V)` and its derivative, or `None` where this
     /// implementation has no membrane-viscosity factor (then `eta_mb` must be 0).
     fn f3(&self, alpha: f64) -> Option<WithSlope>;
+}
+
+/// `(value, slope)` of `f` in every lane, one lane after another.
+#[inline(always)]
+fn lane_by_lane(alpha: Lanes, f: impl Fn(f64) -> WithSlope) -> (Lanes, Lanes) {
+    let (mut value, mut slope) = (alpha, alpha);
+    for l in 0..lanes::LANES {
+        let w = f(alpha.0[l]);
+        (value.0[l], slope.0[l]) = (w.value, w.slope);
+    }
+    (value, slope)
 }
 
 /// The paper's fit functions for `V* = 0.9`, `eta_mb = 0` (Sec. II), with the sign of
@@ -58,6 +81,37 @@ impl PaperFitV09 {
     pub const ALPHA_MAX: f64 = 0.356;
     /// The only reduced volume the fit describes.
     pub const REDUCED_VOLUME: f64 = 0.9;
+}
+
+impl PaperFitV09 {
+    /// `(S, dS/d alpha)` on one `f64` or on lanes (the same operations, so the same bits).
+    #[inline(always)]
+    fn restoring_force_on<T: Real>(alpha: T) -> (T, T) {
+        let c = T::from;
+        let gap = c(Self::ALPHA_MAX) - alpha;
+        let inv_sqrt_gap = c(1.0) / gap.sqrt();
+        let a2 = alpha * alpha;
+        let a4 = a2 * a2;
+        // 1.7 / sqrt(0.356), folded at compile time is not possible for sqrt; this is cheap.
+        let wall0 = c(1.7 / Self::ALPHA_MAX.sqrt());
+        (
+            c(30.0) * alpha - c(820.0) * a4 * alpha - c(1.7) * inv_sqrt_gap + wall0,
+            c(30.0) - c(4100.0) * a4 - c(0.85) * inv_sqrt_gap / gap,
+        )
+    }
+
+    /// `(f2, df2/d alpha)` on one `f64` or on lanes (libm's `exp` in every lane).
+    #[inline(always)]
+    fn f2_on<T: Real>(alpha: T) -> (T, T) {
+        let c = T::from;
+        let a2 = alpha * alpha;
+        let a5 = a2 * a2 * alpha;
+        let e = (c(124.0) * (alpha - c(0.39))).exp();
+        (
+            c(0.3185) + c(0.6) * a2 + c(14.0) * a5 * alpha + e,
+            c(1.2) * alpha + c(84.0) * a5 + c(124.0) * e,
+        )
+    }
 }
 
 impl ShapeFunctions for PaperFitV09 {
@@ -75,26 +129,21 @@ impl ShapeFunctions for PaperFitV09 {
     }
     #[inline(always)]
     fn restoring_force(&self, alpha: f64) -> WithSlope {
-        let gap = Self::ALPHA_MAX - alpha;
-        let inv_sqrt_gap = 1.0 / gap.sqrt();
-        let a2 = alpha * alpha;
-        let a4 = a2 * a2;
-        // 1.7 / sqrt(0.356), folded at compile time is not possible for sqrt; this is cheap.
-        let wall0 = 1.7 / Self::ALPHA_MAX.sqrt();
-        WithSlope {
-            value: 30.0 * alpha - 820.0 * a4 * alpha - 1.7 * inv_sqrt_gap + wall0,
-            slope: 30.0 - 4100.0 * a4 - 0.85 * inv_sqrt_gap / gap,
-        }
+        let (value, slope) = Self::restoring_force_on(alpha);
+        WithSlope { value, slope }
+    }
+    #[inline(always)]
+    fn restoring_force_lanes(&self, alpha: Lanes) -> (Lanes, Lanes) {
+        Self::restoring_force_on(alpha)
     }
     #[inline(always)]
     fn f2(&self, alpha: f64) -> WithSlope {
-        let a2 = alpha * alpha;
-        let a5 = a2 * a2 * alpha;
-        let e = (124.0 * (alpha - 0.39)).exp();
-        WithSlope {
-            value: 0.3185 + 0.6 * a2 + 14.0 * a5 * alpha + e,
-            slope: 1.2 * alpha + 84.0 * a5 + 124.0 * e,
-        }
+        let (value, slope) = Self::f2_on(alpha);
+        WithSlope { value, slope }
+    }
+    #[inline(always)]
+    fn f2_lanes(&self, alpha: Lanes) -> (Lanes, Lanes) {
+        Self::f2_on(alpha)
     }
     /// The fit's `f2` without the `exp` where it cannot matter: the terms are added left to
     /// right, `exp` last, onto a partial sum `>= 0.3185` (in `[0.25, 0.5)`, where half an ulp
