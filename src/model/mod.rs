@@ -20,8 +20,8 @@ pub mod trig;
 
 pub use clock::{Clock, Clocked};
 pub use geometry::EllipsoidFamily;
+use lanes::Real;
 pub use lanes::{LaneField, Lanes};
-use lanes::{Real, LANES};
 pub use shape::{PaperFitV09, ShapeFunctions, WithSlope};
 pub use shear::ShearProtocol;
 
@@ -97,9 +97,8 @@ pub fn tumbling_factor<S: ShapeFunctions + ?Sized>(
 ) -> WithSlope {
     let f2 = shape.f2(alpha);
     let f3 = (v.eta_mb != 0.0).then(|| {
-        shape
-            .f3(alpha)
-            .map_or((f64::NAN, f64::NAN), |f| (f.value, f.slope))
+        let f = f3_or_nan(shape, alpha);
+        (f.value, f.slope)
     });
     let (value, slope) = tumbling_on(v, f0_on(alpha), f1_on(alpha), (f2.value, f2.slope), f3);
     WithSlope { value, slope }
@@ -113,17 +112,18 @@ pub fn tumbling_factor_lanes<S: ShapeFunctions + ?Sized>(
     v: Viscosities,
     alpha: Lanes,
 ) -> (Lanes, Lanes) {
-    let f3 = (v.eta_mb != 0.0).then(|| {
-        let (mut value, mut slope) = (alpha, alpha);
-        for l in 0..LANES {
-            let f = shape
-                .f3(alpha.0[l])
-                .map_or((f64::NAN, f64::NAN), |f| (f.value, f.slope));
-            (value.0[l], slope.0[l]) = f;
-        }
-        (value, slope)
-    });
+    let f3 = (v.eta_mb != 0.0).then(|| shape::lane_by_lane(alpha, |a| f3_or_nan(shape, a)));
     tumbling_on(v, f0_on(alpha), f1_on(alpha), shape.f2_lanes(alpha), f3)
+}
+
+/// `f3` at `alpha`, NaN where the shape functions have none (their `eta_mb` must then be 0,
+/// which scene validation enforces).
+#[inline(always)]
+fn f3_or_nan<S: ShapeFunctions + ?Sized>(shape: &S, alpha: f64) -> WithSlope {
+    shape.f3(alpha).unwrap_or(WithSlope {
+        value: f64::NAN,
+        slope: f64::NAN,
+    })
 }
 
 /// Eq. (4) and its slope from `(value, slope)` of `f0`, `f1`, `f2` and (when `eta_mb > 0`)
@@ -280,6 +280,38 @@ impl<S: ShapeFunctions> Deformable<S> {
     }
 }
 
+impl<S: ShapeFunctions> Deformable<S> {
+    /// The Jacobian of Eq. (5) and Eq. (3) from the shear rate `gamma`, `(sin 2theta,
+    /// cos 2theta)`, and `(value, slope)` of `B` and of the restoring force `S`, on one `f64`
+    /// or on lanes (the same operations, so the same bits):
+    /// `d/d alpha [wall (c S + gamma A1 sin 2theta)]` with `wall = 1 - alpha^2/alpha_max^2`,
+    /// `d/d theta` of it, and the two derivatives of `gamma/2 (B cos 2theta - 1)`.
+    #[inline(always)]
+    fn jacobian_from<T: Real>(
+        &self,
+        alpha: T,
+        gamma: T,
+        (sin2, cos2): (T, T),
+        (b, db): (T, T),
+        (s, ds): (T, T),
+    ) -> [[T; 2]; 2] {
+        let c = T::from;
+        let inv = c(self.inv_alpha_max2);
+        let wall = c(1.0) - alpha * alpha * inv;
+        let dwall = c(-2.0) * alpha * inv;
+        let (relax, coupling) = (c(self.relax), c(self.coupling));
+        let drive = relax * s + gamma * coupling * sin2;
+        [
+            [
+                dwall * drive + wall * relax * ds,
+                wall * c(2.0) * gamma * coupling * cos2,
+            ],
+            // -1 * gamma is exactly -gamma (sign of zero included)
+            [c(0.5) * gamma * db * cos2, c(-1.0) * gamma * b * sin2],
+        ]
+    }
+}
+
 impl<S: ShapeFunctions> VectorField<2> for Deformable<S> {
     #[inline(always)]
     fn rhs(&self, t: f64, y: &[f64; 2]) -> [f64; 2] {
@@ -300,17 +332,14 @@ impl<S: ShapeFunctions> VectorField<2> for Deformable<S> {
         let gamma = self.shear.rate(t);
         let (sin2, cos2) = trig::sin_cos(2.0 * theta);
         let b = tumbling_factor(&self.shape, self.viscosities, alpha);
-        let wall = 1.0 - alpha * alpha * self.inv_alpha_max2;
-        let dwall = -2.0 * alpha * self.inv_alpha_max2;
         let s = self.shape.restoring_force(alpha);
-        let drive = self.relax * s.value + gamma * self.coupling * sin2;
-        [
-            [
-                dwall * drive + wall * self.relax * s.slope,
-                wall * 2.0 * gamma * self.coupling * cos2,
-            ],
-            [0.5 * gamma * b.slope * cos2, -gamma * b.value * sin2],
-        ]
+        self.jacobian_from(
+            alpha,
+            gamma,
+            (sin2, cos2),
+            (b.value, b.slope),
+            (s.value, s.slope),
+        )
     }
 
     #[inline(always)]
@@ -371,23 +400,9 @@ impl<S: ShapeFunctions> LaneField<2> for Deformable<S> {
         let [alpha, theta] = *y;
         let gamma = lanes::shear_rate(&self.shear, t);
         let (sin2, cos2) = lanes::sin_cos(Lanes::splat(2.0) * theta);
-        let (b, db) = tumbling_factor_lanes(&self.shape, self.viscosities, alpha);
-        let (s, ds) = self.shape.restoring_force_lanes(alpha);
-        let inv = Lanes::splat(self.inv_alpha_max2);
-        let wall = Lanes::splat(1.0) - alpha * alpha * inv;
-        let dwall = Lanes::splat(-2.0) * alpha * inv;
-        let (relax, coupling) = (Lanes::splat(self.relax), Lanes::splat(self.coupling));
-        let drive = relax * s + gamma * coupling * sin2;
-        [
-            [
-                dwall * drive + wall * relax * ds,
-                wall * Lanes::splat(2.0) * gamma * coupling * cos2,
-            ],
-            [
-                Lanes::splat(0.5) * gamma * db * cos2,
-                gamma.map(|g| -g) * b * sin2,
-            ],
-        ]
+        let b = tumbling_factor_lanes(&self.shape, self.viscosities, alpha);
+        let s = self.shape.restoring_force_lanes(alpha);
+        self.jacobian_from(alpha, gamma, (sin2, cos2), b, s)
     }
 }
 

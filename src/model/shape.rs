@@ -61,7 +61,7 @@ pub trait ShapeFunctions: Debug + Send + Sync {
 
 /// `(value, slope)` of `f` in every lane, one lane after another.
 #[inline(always)]
-fn lane_by_lane(alpha: Lanes, f: impl Fn(f64) -> WithSlope) -> (Lanes, Lanes) {
+pub(crate) fn lane_by_lane(alpha: Lanes, f: impl Fn(f64) -> WithSlope) -> (Lanes, Lanes) {
     let (mut value, mut slope) = (alpha, alpha);
     for l in 0..lanes::LANES {
         let w = f(alpha.0[l]);
