@@ -44,6 +44,42 @@ fn rounded(t: &AttractorTable) -> serde_json::Value {
     })
 }
 
+/// `find_attractors_each` gives, for every start, the table of `find_attractors` on that start
+/// alone, to the bit (serialised JSON equal): starts in both basins of the two attractors at
+/// (1, 1, f = 0.25), more than a lane group (so the lane kernel runs), and rk4 (one by one).
+#[test]
+fn find_attractors_each_is_each_start_alone() {
+    let model = deformable(1.0, 1.0, 0.25);
+    let init: Vec<(f64, [f64; 2])> = initial_angles(11)
+        .into_iter()
+        .map(|x| (x, [0.325, x * PI]))
+        .collect();
+    let mut opts = AttractorOptions::default();
+    opts.convergence.max_periods = 400;
+    for method in [default_method(), Method::Rk4(Rk4::new(2e-3))] {
+        let map = StroboscopicMap::new(&model, &method).expect("oscillatory shear");
+        let each = find_attractors_each(&map, &model.shear, &init, &opts, &|| {});
+        assert_eq!(each.len(), init.len());
+        let mut classes = Vec::new();
+        for (start, table) in init.iter().zip(&each) {
+            let alone = find_attractors(
+                &map,
+                &model.shear,
+                std::slice::from_ref(start),
+                &opts,
+                &|| {},
+            );
+            assert_eq!(
+                serde_json::to_string(table).unwrap(),
+                serde_json::to_string(&alone).unwrap()
+            );
+            classes.extend(table.attractors.iter().map(|a| a.class));
+        }
+        assert!(classes.contains(&CycleClass::TtBased));
+        assert!(classes.contains(&CycleClass::AroundMinusHalfPi));
+    }
+}
+
 #[test]
 fn tt_scene_high_frequency_has_two_attractors() {
     let t = table(1.0, 1.0, 0.25, 32);

@@ -12,7 +12,7 @@ use vesicle_ks::integrate::{Explicit, Integrator, Method, Pair};
 use vesicle_ks::model::{
     Deformable, DomainViolation, PaperFitV09, ShapeFunctions, ShearProtocol, Viscosities,
 };
-use vesicle_ks::scene::{output_times, run_model};
+use vesicle_ks::scene::{output_times, run_model, InitialSpec, Scene, SceneFile};
 
 use vesicle_ks::integrate::convergence_order as slope;
 
@@ -291,8 +291,9 @@ fn max_steps_bound_is_enforced() {
 /// Issue 17's TT row (eta_in = 1, gamma_0 = 1, f = 0.1 from (0.325, 0), DOP853 at rtol 1e-9,
 /// atol 1e-11, end 1000, 201 samples): the elementary I-controller still reproduces the
 /// issue's measured baseline exactly (3799 steps, 1594 rejected, 64718 RHS evaluations), and
-/// the default PI controller rejects under 10 % of its attempts (measured 4.4 %) and spends
-/// fewer RHS evaluations at the same tolerance (measured 0.85x; 0.73x at equal error, see
+/// the default PI controller rejects under 10 % of its attempts (measured 8.3 %; 4.4 % before
+/// issue 14's landing rule, see `controller.rs`, "Stops") and spends fewer RHS evaluations at
+/// the same tolerance (measured 0.89x, was 0.85x; 0.68x at equal error, was 0.73x, see
 /// `examples/controller_compare.rs`). Counts are deterministic, so the bounds are exact.
 #[test]
 fn pi_controller_wastes_less_than_the_i_controller() {
@@ -329,4 +330,86 @@ fn a_tiny_span_is_landed_on_not_an_underflow() {
             .unwrap_or_else(|e| panic!("{pair:?}: {e}"));
         assert!((sol.y[0][0] - 0.325).abs() < 1e-12 && sol.y[0][1].abs() < 1e-12);
     }
+}
+
+/// A scene in which diffsol's own starting step is `h = 0` (a trial step that leaves the
+/// domain gives the domain penalty, whose scaled square overflows at atol 1e-10): V* = 0.99,
+/// `alpha_0 = 0.9 alpha_max`, `theta_0 = -2.784`, rtol 1e-14. Before the fix BDF, ESDIRK34 and
+/// TR-BDF2 failed with "step size underflow at t = 0 (h = 0)" and Tsit45 ran 2e8 steps at
+/// t = 0. Every scheme now runs to the end and agrees with DOP853 at rtol 1e-13. Budget: each
+/// run's own accuracy check (the rerun at rtol/10) estimates its error at <= 1.5e-8 rad and
+/// 1e-9 in alpha (TR-BDF2, the loosest); 1e-6 leaves 60x for that estimate being low.
+#[test]
+fn diffsol_starts_where_its_own_starting_step_is_zero() {
+    let scene = |method: &str, rtol: f64, atol: f64| {
+        let text = format!(
+            r#"{{"vesicle": {{"reduced_volume": 0.99, "eta_in": 8.0, "eta_mb": 1.0, "shape": "deformable"}},
+                "flow": {{"mean": 0.5, "amplitude": 1.0, "frequency": 0.0}},
+                "initial": {{"alpha": 0.10069950633893615, "theta": -2.784}},
+                "time": {{"end": 1.0, "samples": 1}},
+                "integrator": {{"method": "{method}", "rtol": {rtol:e}, "atol": {atol:e}}}}}"#
+        );
+        Scene::new(SceneFile::parse(&text, "test").unwrap()).unwrap()
+    };
+    let reference = scene("dop853", 1e-13, 1e-15).run().unwrap();
+    let (alpha, theta) = (reference.samples.alpha()[0], reference.samples.theta()[0]);
+    for s in Scheme::ALL {
+        let traj = scene(s.name(), 1e-14, 1e-10)
+            .run()
+            .unwrap_or_else(|e| panic!("{}: {e}", s.name()));
+        let (a, th) = (traj.samples.alpha()[0], traj.samples.theta()[0]);
+        assert!(
+            (a - alpha).abs() < 1e-6 && (th - theta).abs() < 1e-6,
+            "{}: ({a}, {th}) against ({alpha}, {theta})",
+            s.name()
+        );
+        assert!(traj.stats.steps < 1000, "{}: {:?}", s.name(), traj.stats);
+    }
+}
+
+/// A start far out in angle runs as its angle reduced modulo pi (`Scene::run_with`): the CI
+/// failure of stop 25, dop853 at rtol 1e-14 from `theta_0 = -1e6`, took 112001 steps (the
+/// stage values' rounding, `ulp(1e6) = 1.2e-10`, drove the error estimate) against 123 from
+/// the reduced angle. The far run is the reduced run exactly (alpha bit for bit, theta with
+/// `k pi` added), alone and in a batch, and its step count is the reduced run's.
+#[test]
+fn a_far_initial_angle_runs_as_its_reduced_angle() {
+    use vesicle_ks::model::trig::{reduce_mod_pi, unreduce_mod_pi};
+    let scene = |theta: f64| {
+        let text = format!(
+            r#"{{"vesicle": {{"reduced_volume": 0.9, "eta_in": 1.0, "shape": "deformable"}},
+                "flow": {{"mean": 0.5, "amplitude": 1.0, "frequency": 0.1}},
+                "initial": {{"alpha": 0.3204, "theta": {theta:e}}},
+                "time": {{"end": 10.0, "samples": 2}},
+                "integrator": {{"method": "dop853", "rtol": 1e-14, "atol": 1e-16}}}}"#
+        );
+        Scene::new(SceneFile::parse(&text, "test").unwrap()).unwrap()
+    };
+    let (r, k) = reduce_mod_pi(-1e6);
+    assert_eq!(k, -318309.0);
+    let far = scene(-1e6).run().unwrap();
+    let near = scene(r).run().unwrap();
+    assert_eq!(far.stats.steps, near.stats.steps);
+    assert!(far.stats.steps < 200, "{:?}", far.stats);
+    for (f, n) in [
+        (&far.samples, &near.samples),
+        (&far.strobe.samples, &near.strobe.samples),
+    ] {
+        assert_eq!(f.alpha(), n.alpha());
+        let shifted: Vec<f64> = n.theta().iter().map(|&t| unreduce_mod_pi(t, k)).collect();
+        assert_eq!(f.theta(), shifted.as_slice());
+    }
+    assert_eq!(far.samples.theta()[0], -1e6);
+    let starts: Vec<InitialSpec> = [-1e6, r]
+        .iter()
+        .map(|&theta| InitialSpec {
+            alpha: Some(0.3204),
+            theta,
+        })
+        .collect();
+    let base = scene(0.0);
+    let batch = base.run_batch(base.method(), &starts);
+    let batch: Vec<_> = batch.into_iter().map(Result::unwrap).collect();
+    assert_eq!(batch[0].samples.theta(), far.samples.theta());
+    assert_eq!(batch[1].samples.alpha(), near.samples.alpha());
 }

@@ -20,10 +20,10 @@ from vesicle_ref import peers
 from vesicle_ref.solve import parse_scene
 
 CELLS = [  # scene, our solver, our rtol, numbalsoda rtol (the committed run's Pareto picks)
-    ("tt", "verner7", 1e-5, 1e-7), ("tt", "dop853", 1e-4, 1e-9),
-    ("sw", "verner9", 1e-6, 1e-8), ("sw", "verner9", 1e-10, 1e-11),
-    ("biased-tb", "verner9", 1e-7, 1e-8), ("biased-tb", "verner9", 1e-9, 1e-12),
-    ("hard", "dop853", 1e-5, 1e-7), ("hard", "verner9", 1e-8, 1e-10),
+    ("tt", "dop853", 1e-3, 1e-7), ("tt", "dop853", 1e-5, 1e-9),
+    ("sw", "verner7", 1e-6, 1e-8), ("sw", "verner9", 1e-10, 1e-11),
+    ("biased-tb", "dop853", 1e-7, 1e-8), ("biased-tb", "verner9", 1e-9, 1e-12),
+    ("hard", "verner7", 1e-6, 1e-7), ("hard", "verner9", 1e-8, 1e-10),
 ]
 ROUNDS, INNER = 15, 5
 print("load before:", open("/proc/loadavg").read().split()[:3])

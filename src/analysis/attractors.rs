@@ -439,6 +439,35 @@ pub fn find_attractors<const N: usize, M: LaneField<N>, I: Integrator>(
     cluster(map, shear, initial, &outcomes, opts)
 }
 
+/// [`find_attractors`] of each start alone: for every `k`, the table of
+/// `find_attractors(map, shear, &initial[k..=k], opts, tick)`, bit for bit, with all the starts
+/// converging together ([`converge_many`]: lane batches, in parallel). For many searches of one
+/// start each on the same map (a sweep over initial conditions, one per point), each result
+/// as if alone, at the price of one batch.
+pub fn find_attractors_each<const N: usize, M: LaneField<N>, I: Integrator>(
+    map: &StroboscopicMap<'_, N, M, I>,
+    shear: &ShearProtocol,
+    initial: &[(f64, [f64; N])],
+    opts: &AttractorOptions,
+    tick: &(dyn Fn() + Sync),
+) -> Vec<AttractorTable> {
+    let starts: Vec<[f64; N]> = initial.iter().map(|(_, y0)| *y0).collect();
+    let outcomes = converge_many(map, &starts, &opts.convergence, tick);
+    initial
+        .par_iter()
+        .zip(outcomes.par_iter())
+        .map(|(start, outcome)| {
+            cluster(
+                map,
+                shear,
+                std::slice::from_ref(start),
+                std::slice::from_ref(outcome),
+                opts,
+            )
+        })
+        .collect()
+}
+
 fn cluster<const N: usize, M: VectorField<N>, I: Integrator>(
     map: &StroboscopicMap<'_, N, M, I>,
     shear: &ShearProtocol,

@@ -19,6 +19,13 @@
 //! domain the step size collapses and the run ends with [`IntegrateError::StepSizeUnderflow`]
 //! or [`IntegrateError::DomainExit`]; an accepted state outside the domain (never seen, but
 //! checked after every step) ends it with [`IntegrateError::DomainExit`].
+//!
+//! **Start and collapse.** The penalty can make diffsol's starting-step estimate zero (its
+//! trial step leaves the domain, and the penalty's scaled square overflows); such a start is
+//! replaced by ours (`start_step`). An accepted step that neither lands on a stop nor
+//! advances `t` by more than `1e-14 max(1, |t|)` ends the run with
+//! [`IntegrateError::StepSizeUnderflow`], the test of our own loop, since diffsol's explicit
+//! schemes would otherwise go on at `h = 0` until `max_steps`.
 
 use super::{
     check_start, check_tolerances, Integrator, Kind, MethodInfo, Solution, Stats, DEFAULT_MAX_STEPS,
@@ -101,6 +108,17 @@ impl Scheme {
     /// Registry name.
     pub const fn name(self) -> &'static str {
         self.info().name
+    }
+
+    /// The order diffsol's starting-step estimate uses for the scheme (BDF starts at order
+    /// 1; the Runge–Kutta schemes at their tableau's order).
+    const fn start_order(self) -> u32 {
+        match self {
+            Scheme::Bdf => 1,
+            Scheme::Esdirk34 => 3,
+            Scheme::TrBdf2 => 2,
+            Scheme::Tsit45 => 5,
+        }
     }
 
     /// Looks a scheme up by registry name.
@@ -218,7 +236,7 @@ impl Integrator for Diffsol {
             usize::try_from(self.max_steps).unwrap_or(usize::MAX);
         let start = Instant::now();
         type Ls = NalgebraLU<f64>;
-        let (y, steps, rejected) = match self.scheme {
+        let (y, steps, rejected, start_evals) = match self.scheme {
             Scheme::Bdf => drive(
                 self,
                 &mut problem.bdf::<Ls>().map_err(backend)?,
@@ -256,7 +274,7 @@ impl Integrator for Diffsol {
             stats: Stats {
                 steps,
                 rejected,
-                rhs_evals: op.number_of_calls as u64,
+                rhs_evals: op.number_of_calls as u64 + start_evals,
                 jac_evals: (op.number_of_matrix_evals as u64)
                     .max(op.number_of_jac_muls.div_ceil(N) as u64),
                 wall_seconds,
@@ -265,14 +283,60 @@ impl Integrator for Diffsol {
     }
 }
 
-/// Steps `solver` onto every stop time in turn; returns the states and (steps, rejected).
+/// Replaces diffsol's starting step when it is unusable (zero, negative or not finite) by
+/// ours ([`super::explicit::initial_step`]). diffsol's estimate (Hairer's, as ours) squares the
+/// scaled difference of the derivatives at `y0` and after a trial Euler step; when that step
+/// leaves the domain, [`DOMAIN_PENALTY`] over a tight `atol` overflows the square and the
+/// estimate is `h = 0` (seen at `rtol = 1e-14`, `atol = 1e-10` on a V* = 0.99 vesicle), with
+/// which BDF fails at once and Tsit45 would never advance. Ours shrinks the trial step
+/// instead. Any usable estimate is kept, so every other run has diffsol's own bits. Returns
+/// the right-hand-side evaluations it made (none when diffsol's estimate is kept).
+fn start_step<'a, const N: usize, Eqn, S, M>(
+    cfg: &Diffsol,
+    solver: &mut S,
+    model: &M,
+    t0: f64,
+    t_end: f64,
+) -> u64
+where
+    Eqn: OdeEquations<T = f64, V = diffsol::NalgebraVec<f64>> + 'a,
+    S: OdeSolverMethod<'a, Eqn>,
+    M: VectorField<N>,
+{
+    let h = solver.state().h;
+    if h.is_finite() && h > 1e-14 * t0.abs().max(1.0) {
+        return 0;
+    }
+    let y0: [f64; N] = std::array::from_fn(|i| solver.state().y[i]);
+    let f0 = model.rhs(t0, &y0);
+    let mut evals = 1;
+    let h = super::explicit::initial_step(
+        model,
+        t0,
+        &y0,
+        &f0,
+        cfg.scheme.start_order(),
+        (cfg.rtol, cfg.atol),
+        (t_end - t0).max(f64::MIN_POSITIVE),
+        &mut evals,
+    );
+    *solver.state_mut().h = h;
+    evals
+}
+
+/// What [`drive`] returns: the states at the stops, the accepted and rejected steps, and the
+/// right-hand-side evaluations made outside diffsol.
+type Driven<const N: usize> = (Vec<[f64; N]>, u64, u64, u64);
+
+/// Steps `solver` onto every stop time in turn; returns the states, (steps, rejected) and the
+/// right-hand-side evaluations made outside diffsol (by [`start_step`]).
 fn drive<'a, const N: usize, Eqn, S, M>(
     cfg: &Diffsol,
     solver: &mut S,
     stops: &[f64],
     t0: f64,
     model: &M,
-) -> Result<(Vec<[f64; N]>, u64, u64), IntegrateError>
+) -> Result<Driven<N>, IntegrateError>
 where
     Eqn: OdeEquations<T = f64, V = diffsol::NalgebraVec<f64>> + 'a,
     S: OdeSolverMethod<'a, Eqn>,
@@ -295,13 +359,28 @@ where
             t_end,
         )
     };
+    let start_evals = start_step(cfg, solver, model, t0, t_end);
     let mut out = Vec::with_capacity(stops.len());
     for &stop in stops {
         if stop > solver.state().t {
             solver.set_stop_time(stop).map_err(|e| fail(solver, e))?;
             loop {
+                let t_before = solver.state().t;
                 let reason = solver.step().map_err(|e| fail(solver, e))?;
                 let y = state_of(solver);
+                let t = solver.state().t;
+                // An accepted step that neither lands nor advances is the step size having
+                // collapsed (diffsol's explicit schemes would go on at h = 0 until max_steps):
+                // the same underflow test as our own loop's.
+                if !matches!(reason, OdeSolverStopReason::TstopReached)
+                    && t - t_before <= 1e-14 * t.abs().max(1.0)
+                {
+                    return Err(IntegrateError::StepSizeUnderflow {
+                        t,
+                        h: solver.state().h,
+                        state: y.to_vec(),
+                    });
+                }
                 if let Some(reason) = model.domain_violation(&y) {
                     return Err(IntegrateError::DomainExit {
                         t: solver.state().t,
@@ -318,5 +397,5 @@ where
     }
     let st = solver.get_statistics();
     let rejected = st.number_of_error_test_failures + st.number_of_nonlinear_solver_fails;
-    Ok((out, st.number_of_steps as u64, rejected as u64))
+    Ok((out, st.number_of_steps as u64, rejected as u64, start_evals))
 }

@@ -366,20 +366,24 @@ fn rms<const N: usize>(v: &[f64; N], y: &[f64; N], rtol: f64, atol: f64) -> f64 
     (s / N as f64).sqrt()
 }
 
-/// Hairer's initial step estimate (*Solving ODEs I*, Sec. II.4, "starting step size").
+/// Hairer's initial step estimate (*Solving ODEs I*, Sec. II.4, "starting step size") for a
+/// method of order `order` at tolerances `(rtol, atol)`: a trial Euler step that leaves the
+/// model's domain gives a hundredth of the trial step instead of its second-derivative
+/// estimate. Also the diffsol drivers' start when diffsol's own estimate is unusable
+/// ([`super::diffsol`]).
 #[allow(clippy::too_many_arguments)]
-fn initial_step<const N: usize, M: VectorField<N>>(
+pub(crate) fn initial_step<const N: usize, M: VectorField<N>>(
     model: &M,
     t: f64,
     y: &[f64; N],
     f0: &[f64; N],
     order: u32,
-    c: &Control,
+    (rtol, atol): (f64, f64),
     span: f64,
     evals: &mut u64,
 ) -> f64 {
-    let d0 = rms(y, y, c.rtol, c.atol);
-    let d1 = rms(f0, y, c.rtol, c.atol);
+    let d0 = rms(y, y, rtol, atol);
+    let d1 = rms(f0, y, rtol, atol);
     let mut h0 = if d0 < 1e-5 || d1 < 1e-5 {
         1e-6
     } else {
@@ -399,7 +403,7 @@ fn initial_step<const N: usize, M: VectorField<N>>(
     for i in 0..N {
         df[i] = f1[i] - f0[i];
     }
-    let d2 = rms(&df, y, c.rtol, c.atol) / h0;
+    let d2 = rms(&df, y, rtol, atol) / h0;
     let h1 = if d1.max(d2) <= 1e-15 {
         (h0 * 1e-3).max(1e-6)
     } else {
@@ -472,7 +476,7 @@ impl<'s, const N: usize> Run<'s, N> {
             &y0,
             &f,
             order,
-            c,
+            (c.rtol, c.atol),
             (t_end - t0).max(f64::MIN_POSITIVE),
             &mut stats.rhs_evals,
         );

@@ -563,7 +563,7 @@ impl Scene {
         method: &Method,
         clock: &Clock,
     ) -> Result<Trajectory, IntegrateError> {
-        crate::with_model!(self, |model, y0| self.run_on(
+        crate::with_model!(self, |model, y0| self.run_reduced(
             &Clocked { model, clock },
             y0,
             method
@@ -571,8 +571,28 @@ impl Scene {
     }
 
     /// Integrates the scene with another integrator.
+    ///
+    /// The run starts from the initial angle reduced toward zero modulo `pi`,
+    /// `theta = r + k pi` ([`crate::model::trig::reduce_mod_pi`]), and adds `k pi` back to
+    /// every output angle: the model is `pi`-periodic in `theta`, so this is the same
+    /// trajectory, but a start such as `theta = -1e6` no longer carries `ulp(1e6) = 1.2e-10`
+    /// of rounding into every stage (which no tolerance below about 1e-10 can pass). A start
+    /// with `|theta| < pi` runs as given, bit for bit.
     pub fn run_with(&self, method: &Method) -> Result<Trajectory, IntegrateError> {
-        crate::with_model!(self, |model, y0| self.run_on(model, y0, method))
+        crate::with_model!(self, |model, y0| self.run_reduced(model, y0, method))
+    }
+
+    /// [`Scene::run_on`] from `y0` with its angle reduced modulo `pi` and the whole turns
+    /// added back to the result (see [`Scene::run_with`]).
+    fn run_reduced<const N: usize, M: VectorField<N>>(
+        &self,
+        model: &M,
+        y0: [f64; N],
+        method: &Method,
+    ) -> Result<Trajectory, IntegrateError> {
+        let (y0, turns) = reduced_start(y0);
+        self.run_on(model, y0, method)
+            .map(|traj| traj.with_turns(turns))
     }
 
     /// [`Scene::run_with`] from each of `starts` in place of the scene's initial condition,
@@ -587,8 +607,11 @@ impl Scene {
         starts: &[InitialSpec],
     ) -> Vec<Result<Trajectory, IntegrateError>> {
         crate::with_model!(self, |model, _y0| {
-            let states: Vec<_> = starts.iter().map(|s| self.state_of(s)).collect();
-            if self.spec.noise.is_none()
+            let (states, turns): (Vec<_>, Vec<_>) = starts
+                .iter()
+                .map(|s| reduced_start(self.state_of(s)))
+                .unzip();
+            let runs = if self.spec.noise.is_none()
                 && self.output == OutputMode::Exact
                 && self.events.is_empty()
             {
@@ -598,7 +621,11 @@ impl Scene {
                     .par_iter()
                     .map(|y0| self.run_on(model, *y0, method))
                     .collect()
-            }
+            };
+            runs.into_iter()
+                .zip(turns)
+                .map(|(run, k)| run.map(|traj| traj.with_turns(k)))
+                .collect()
         })
     }
 
@@ -606,7 +633,8 @@ impl Scene {
     /// of that model (a progress clock, a recorder of the evaluated states), which
     /// [`with_model!`](crate::with_model) hands out together with `y0`, the scene's initial
     /// state. Any other field is integrated over the scene's times and output as well; the
-    /// result then describes that field, not the scene.
+    /// result then describes that field, not the scene. `y0` is integrated as given (no
+    /// reduction of the angle, as in [`Scene::run_with`]).
     pub fn run_on<const N: usize, M: VectorField<N>>(
         &self,
         model: &M,
@@ -760,6 +788,30 @@ impl Shape {
     }
     pub(crate) fn alpha_rest(&self) -> f64 {
         self.as_dyn().alpha_rest()
+    }
+}
+
+/// A start with its angle (the last component, as [`Scene::initial_state`] orders it)
+/// reduced toward zero modulo `pi`, and the whole turns `k` to add back
+/// ([`Trajectory::with_turns`]); see [`Scene::run_with`].
+fn reduced_start<const N: usize>(mut y0: [f64; N]) -> ([f64; N], f64) {
+    let (r, k) = crate::model::trig::reduce_mod_pi(y0[N - 1]);
+    y0[N - 1] = r;
+    (y0, k)
+}
+
+impl Trajectory {
+    /// The trajectory with `k pi` added to every angle (samples, strobe, events), exactly as
+    /// [`crate::model::trig::unreduce_mod_pi`] adds it: the run from `theta + k pi` of a
+    /// model `pi`-periodic in `theta`. `k = 0` changes nothing.
+    fn with_turns(mut self, k: f64) -> Self {
+        if k != 0.0 {
+            let add = |theta: &mut f64| *theta = crate::model::trig::unreduce_mod_pi(*theta, k);
+            self.samples.theta_mut().iter_mut().for_each(add);
+            self.strobe.samples.theta_mut().iter_mut().for_each(add);
+            self.events.iter_mut().for_each(|hit| add(&mut hit.theta));
+        }
+        self
     }
 }
 

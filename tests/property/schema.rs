@@ -6,11 +6,14 @@
 //!
 //! Domain: every numeric field at both ends of its range in [`settings::ALL`] (closed bounds
 //! at the bound, open ones just inside it), and at ordinary values; the three shapes; reduced
-//! volumes 0.6, 0.9, 0.99; every integrator. The work bound is [`WORK`] estimated steps, so a
+//! volumes 0.6, 0.9, 0.99; every integrator; for the integrators with a dense solution, no
+//! event or one of each kind (terminal or not; angles 0, 1, 3 and -1e6; distances from 1e-12
+//! to alpha_max/2) and exact or dense output. The work bound is [`WORK`] estimated steps, so a
 //! case takes at most `ESTIMATE_FACTOR * WORK` steps (a few seconds at the slowest) and the
 //! refused ones take none.
 
 use proptest::prelude::*;
+use vesicle_ks::integrate::diffsol::Scheme;
 use vesicle_ks::integrate::METHODS;
 use vesicle_ks::model::{EllipsoidFamily, PaperFitV09, ShapeFunctions};
 use vesicle_ks::scene::work::{self, ESTIMATE_FACTOR};
@@ -77,7 +80,21 @@ struct Case {
     volume: usize,
     method: usize,
     samples: usize,
+    /// 0: no events; `1..=5`: one event of [`EVENT_KINDS`]`[events - 1]`, its angle or
+    /// distance and `terminal` flag drawn from `picks` (only where the scene accepts it).
+    events: usize,
+    /// Dense output (for the integrators with a dense solution).
+    dense: bool,
 }
+
+/// The event kinds of the schema, in `Case::events` order.
+const EVENT_KINDS: [&str; 5] = [
+    "theta_crossing",
+    "alpha_extremum",
+    "theta_extremum",
+    "alpha_near_zero",
+    "alpha_near_max",
+];
 
 const FIELDS: [&str; 10] = [
     "vesicle.eta_in",
@@ -118,13 +135,34 @@ impl Case {
             initial["alpha"] = (0.9 * alpha_max).into();
         }
         let samples = [2, 11, 1][self.samples % 3];
-        serde_json::json!({
+        let mut scene = serde_json::json!({
             "vesicle": {"reduced_volume": volume, "eta_in": v(0), "eta_mb": v(1), "shape": shape},
             "flow": {"mean": v(2), "amplitude": v(3), "frequency": v(4)},
             "initial": initial,
             "time": {"end": v(6), "samples": samples},
             "integrator": integrator,
-        })
+        });
+        // Events and dense output need a dense solution, which every method but diffsol's
+        // has (the validator refuses them otherwise; its own tests cover that).
+        if Scheme::from_name(method.name).is_none() {
+            if self.events > 0 {
+                let kind = EVENT_KINDS[(self.events - 1) % EVENT_KINDS.len()];
+                let mut event =
+                    serde_json::json!({"kind": kind, "terminal": self.picks[9] % 2 == 1});
+                if kind == "theta_crossing" {
+                    event["angle"] = [0.0, 1.0, -1e6, 3.0][self.picks[2] % 4].into();
+                }
+                if kind.starts_with("alpha_near") {
+                    event["distance"] =
+                        [1e-3, 1e-12, 0.5 * alpha_max, 1e-6][self.picks[4] % 4].into();
+                }
+                scene["events"] = serde_json::json!([event]);
+            }
+            if self.dense {
+                scene["output"] = serde_json::json!({"mode": "dense"});
+            }
+        }
+        scene
     }
 }
 
@@ -148,7 +186,8 @@ fn check(case: &Case) -> Result<(), String> {
                 .chain(traj.samples.alpha())
                 .chain(traj.samples.theta())
                 .chain(traj.strobe.samples.theta())
-                .chain(traj.strobe.samples.alpha());
+                .chain(traj.strobe.samples.alpha())
+                .chain(traj.events.iter().flat_map(|e| [&e.t, &e.alpha, &e.theta]));
             if let Some(bad) = numbers.clone().find(|x| !x.is_finite()) {
                 return Err(format!("{text}: non-finite output {bad}"));
             }
@@ -181,6 +220,8 @@ fn every_range_end_runs_or_fails_cleanly() {
                         volume: 0,
                         method,
                         samples: 1,
+                        events: 0,
+                        dense: false,
                     };
                     if let Err(e) = check(&case) {
                         panic!("{field} at its end: {e}");
@@ -199,8 +240,9 @@ proptest! {
     fn any_accepted_scene_runs_or_fails_cleanly(
         picks in prop::array::uniform10(0usize..4),
         shape in 0usize..3, volume in 0usize..3, method in 0usize..16, samples in 0usize..3,
+        events in 0usize..6, dense in any::<bool>(),
     ) {
-        let case = Case { picks, shape, volume, method, samples };
+        let case = Case { picks, shape, volume, method, samples, events, dense };
         prop_assert!(check(&case).is_ok(), "{}", check(&case).unwrap_err());
     }
 }

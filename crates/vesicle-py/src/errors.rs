@@ -139,14 +139,7 @@ pub fn integrate_error(py: Python<'_>, e: &IntegrateError, hint: Option<&str>) -
 /// Runs `f`, turning a panic (a kernel bug; user input never panics) into an error message,
 /// so it becomes a Python `RuntimeError` instead of unwinding into the interpreter.
 pub fn guard<T>(f: impl FnOnce() -> T) -> Result<T, Panic> {
-    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).map_err(|payload| {
-        let message = payload
-            .downcast_ref::<&str>()
-            .map(|s| s.to_string())
-            .or_else(|| payload.downcast_ref::<String>().cloned())
-            .unwrap_or_else(|| "unknown panic payload".into());
-        Panic(message)
-    })
+    vesicle_sweep::analysis::catch_panic(f).map_err(Panic)
 }
 
 /// A caught panic's message.

@@ -8,7 +8,7 @@ use crate::documents::{self, DistMethod, DocError};
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 use vesicle_harness::provenance::{integrator_doc, SceneHash};
-use vesicle_ks::scene::Scene;
+use vesicle_ks::scene::{InitialSpec, Scene, Trajectory};
 
 /// What to compute at each point (`"analysis": {"kind": ..., options}` in the spec).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -217,20 +217,8 @@ impl Analysis {
         let s = scene.spec();
         match self {
             Analysis::Summary => {
-                vesicle_ks::scene::work::check(
-                    vesicle_ks::scene::work::scene_run(scene),
-                    limit,
-                    "the trajectory summary",
-                )?;
-                let traj = scene.run()?;
-                let last = traj.samples.last();
-                Ok(json!({
-                    "alpha_end": last.map(|(_, alpha, _)| alpha),
-                    "theta_end": last.map(|(_, _, theta)| theta),
-                    "stats": traj.stats,
-                    "scene_hash": s.hash(),
-                    "integrator": integrator_doc(scene.method()),
-                }))
+                summary_check(scene, limit)?;
+                summary_document(scene, scene.run()?)
             }
             Analysis::Steady => documents::steady(
                 s.vesicle.eta_in,
@@ -349,18 +337,57 @@ impl Analysis {
     /// A failure, or a panic in the kernel (a bug), is a failed row with its message.
     pub fn row(&self, index: usize, coordinates: Vec<f64>, scene: &Scene) -> Row {
         let limit = vesicle_ks::scene::work::DEFAULT_MAX_WORK;
-        let outcome =
-            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.document(scene, limit)))
-                .unwrap_or_else(|payload| {
-                    let what = payload
-                        .downcast_ref::<&str>()
-                        .map(|s| s.to_string())
-                        .or_else(|| payload.downcast_ref::<String>().cloned())
-                        .unwrap_or_else(|| "unknown panic".into());
-                    Err(DocError::Invalid(format!(
-                        "internal error (a bug, please report it): {what}"
-                    )))
-                });
+        let outcome = caught(|| self.document(scene, limit)).unwrap_or_else(Err);
+        self.row_of(index, coordinates, scene, outcome)
+    }
+
+    /// Whether [`Analysis::rows_together`] evaluates points that differ only in their initial
+    /// condition together (in lane batches), rather than one by one.
+    pub fn runs_together(&self) -> bool {
+        matches!(self, Analysis::Attractor { .. } | Analysis::Summary)
+    }
+
+    /// The rows of `points` (index, axis values, scene), whose scenes differ only in their
+    /// `initial` block, evaluated together: each row the bits of [`Analysis::row`] on that
+    /// point ([`documents::attractor_each`] for `attractor`, [`Scene::run_batch`] for
+    /// `summary`); `tick` is called per point. `None` when this
+    /// analysis does not run points together, or when the batch panicked (a bug): the caller
+    /// then evaluates the points one by one, each with its own failed row if it panics again.
+    pub fn rows_together(
+        &self,
+        points: &[(usize, Vec<f64>, Scene)],
+        tick: &(dyn Fn() + Sync),
+    ) -> Option<Vec<Row>> {
+        let limit = vesicle_ks::scene::work::DEFAULT_MAX_WORK;
+        let scenes: Vec<&Scene> = points.iter().map(|p| &p.2).collect();
+        let docs = match self {
+            Analysis::Attractor { periods } => {
+                caught(|| documents::attractor_each(&scenes, *periods, limit, tick)).ok()?
+            }
+            Analysis::Summary => {
+                let docs = caught(|| summary_each(&scenes, limit)).ok()?;
+                scenes.iter().for_each(|_| tick());
+                docs
+            }
+            _ => return None,
+        };
+        Some(
+            points
+                .iter()
+                .zip(docs)
+                .map(|((i, coords, scene), doc)| self.row_of(*i, coords.clone(), scene, doc))
+                .collect(),
+        )
+    }
+
+    /// The row of point `index` from its analysis `outcome`.
+    fn row_of(
+        &self,
+        index: usize,
+        coordinates: Vec<f64>,
+        scene: &Scene,
+        outcome: Result<Value, DocError>,
+    ) -> Row {
         let integ = integrator_doc(scene.method());
         let num = |k: &str| integ.get(k).and_then(Value::as_f64);
         let (status, message, results, document) = match outcome {
@@ -389,6 +416,68 @@ impl Analysis {
             dt: num("dt"),
         }
     }
+}
+
+/// The work check of [`Analysis::Summary`].
+fn summary_check(scene: &Scene, limit: f64) -> Result<(), DocError> {
+    vesicle_ks::scene::work::check(
+        vesicle_ks::scene::work::scene_run(scene),
+        limit,
+        "the trajectory summary",
+    )?;
+    Ok(())
+}
+
+/// The document of [`Analysis::Summary`] from the scene's trajectory.
+fn summary_document(scene: &Scene, traj: Trajectory) -> Result<Value, DocError> {
+    let last = traj.samples.last();
+    Ok(json!({
+        "alpha_end": last.map(|(_, alpha, _)| alpha),
+        "theta_end": last.map(|(_, _, theta)| theta),
+        "stats": traj.stats,
+        "scene_hash": scene.spec().hash(),
+        "integrator": integrator_doc(scene.method()),
+    }))
+}
+
+/// [`Analysis::Summary`] of each of `scenes` (differing only in `initial`), the runs in lane
+/// batches ([`Scene::run_batch`], each run the bits of its own [`Scene::run`]).
+fn summary_each(scenes: &[&Scene], limit: f64) -> Vec<Result<Value, DocError>> {
+    let mut out: Vec<Result<Value, DocError>> = scenes
+        .iter()
+        .map(|s| summary_check(s, limit).map(|()| Value::Null))
+        .collect();
+    let ok: Vec<usize> = (0..scenes.len()).filter(|&i| out[i].is_ok()).collect();
+    let Some(&first) = ok.first() else {
+        return out;
+    };
+    let model_scene = scenes[first];
+    let starts: Vec<InitialSpec> = ok.iter().map(|&i| scenes[i].spec().initial).collect();
+    let runs = model_scene.run_batch(model_scene.method(), &starts);
+    for (i, run) in ok.into_iter().zip(runs) {
+        out[i] = run
+            .map_err(DocError::from)
+            .and_then(|traj| summary_document(scenes[i], traj));
+    }
+    out
+}
+
+/// Runs `f`, returning a panic in it (a kernel bug; user input never panics) as its message.
+pub fn catch_panic<T>(f: impl FnOnce() -> T) -> Result<T, String> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).map_err(|payload| {
+        payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic payload".into())
+    })
+}
+
+/// `f()`, or a panic in it as an error naming it.
+fn caught<T>(f: impl FnOnce() -> T) -> Result<T, DocError> {
+    catch_panic(f).map_err(|what| {
+        DocError::Invalid(format!("internal error (a bug, please report it): {what}"))
+    })
 }
 
 fn dist_method(name: &str) -> Result<DistMethod, DocError> {

@@ -8,7 +8,7 @@ use serde_json::{json, Value};
 use vesicle_harness::progress::bar as progress;
 use vesicle_harness::provenance::{integrator_doc, SceneHash};
 use vesicle_ks::analysis::attractors::{
-    find_attractors, initial_angles, initial_state, AttractorOptions,
+    find_attractors, find_attractors_each, initial_angles, initial_state, AttractorOptions,
 };
 use vesicle_ks::analysis::bifurcation::{cycle_options, second_cycle_bifurcation};
 use vesicle_ks::analysis::continuation::ContinuationOptions;
@@ -197,16 +197,8 @@ pub fn attractors(
         limit,
         format!("`attractors`: {initial_thetas} initial angles x up to {periods} periods each (--periods)"),
     )?;
-    let mut opts = AttractorOptions::default();
-    opts.convergence.max_periods = periods;
-    let mut doc = attractor_table(
-        scene,
-        Starts::Angles {
-            n: initial_thetas,
-            alpha,
-        },
-        &opts,
-    );
+    let opts = attractor_options(periods);
+    let mut doc = attractor_table(scene, initial_thetas, alpha, &opts);
     if let Some(obj) = doc.as_object_mut() {
         obj.remove("assignment");
         obj.insert("initial_alpha".into(), alpha.into());
@@ -218,44 +210,24 @@ pub fn attractors(
     Ok(with_provenance(doc, scene))
 }
 
-/// Where the attractor search starts.
-#[derive(Clone, Copy)]
-enum Starts {
-    /// `n` evenly spaced angles `theta_int/pi = -0.5 + k/n` at deformation `alpha`.
-    Angles { n: usize, alpha: f64 },
-    /// The scene's own initial state.
-    SceneInitial,
-}
-
-/// The attractor table ([`find_attractors`]) of the scene's stroboscopic map from `starts`.
-fn attractor_table(scene: &Scene, starts: Starts, opts: &AttractorOptions) -> Value {
+/// The attractor table ([`find_attractors`]) of the scene's stroboscopic map from `n` evenly
+/// spaced angles `theta_int/pi = -0.5 + k/n` at deformation `alpha`, with a progress bar.
+fn attractor_table(scene: &Scene, n: usize, alpha: f64, opts: &AttractorOptions) -> Value {
     let shear = scene.spec().shear();
-    vesicle_ks::with_model!(scene, |model, y0| {
+    vesicle_ks::with_model!(scene, |model, _y0| {
         let map = StroboscopicMap::new(model, scene.method()).expect("checked periodic");
-        let init: Vec<(f64, _)> = match starts {
-            Starts::Angles { n, alpha } => initial_angles(n)
-                .into_iter()
-                .map(|x| {
-                    (
-                        x,
-                        initial_state(map.theta_idx, alpha, x * std::f64::consts::PI),
-                    )
-                })
-                .collect(),
-            Starts::SceneInitial => {
-                vec![(y0[map.theta_idx] / std::f64::consts::PI, y0)]
-            }
-        };
-        // A bar for a search over many starts (a sweep point has one start; the sweep
-        // shows its own bar).
-        let table = if init.len() == 1 {
-            find_attractors(&map, &shear, &init, opts, &|| {})
-        } else {
-            let pb = progress(init.len() as u64, "attractors");
-            let table = find_attractors(&map, &shear, &init, opts, &|| pb.inc(1));
-            pb.finish_and_clear();
-            table
-        };
+        let init: Vec<(f64, _)> = initial_angles(n)
+            .into_iter()
+            .map(|x| {
+                (
+                    x,
+                    initial_state(map.theta_idx, alpha, x * std::f64::consts::PI),
+                )
+            })
+            .collect();
+        let pb = progress(init.len() as u64, "attractors");
+        let table = find_attractors(&map, &shear, &init, opts, &|| pb.inc(1));
+        pb.finish_and_clear();
         serde_json::to_value(table).expect("serialisable")
     })
 }
@@ -266,6 +238,56 @@ fn attractor_table(scene: &Scene, starts: Starts, opts: &AttractorOptions) -> Va
 /// "initial_theta_over_pi": ..., ...}`. A trajectory that fails numerically is an error;
 /// more estimated work than `limit` steps is refused.
 pub fn attractor(scene: &Scene, periods: usize, limit: f64) -> Result<Value, DocError> {
+    attractor_each(&[scene], periods, limit, &|| {})
+        .pop()
+        .expect("one document per scene")
+}
+
+/// [`attractor`] of each of `scenes`, which must differ only in their `initial` block (one
+/// model, one integrator): each document the bits of its own [`attractor`], with the scenes'
+/// starts converging together in lane batches ([`find_attractors_each`]); `tick` is called
+/// as each start ends. A scene refused by the checks is that scene's error only.
+pub fn attractor_each(
+    scenes: &[&Scene],
+    periods: usize,
+    limit: f64,
+    tick: &(dyn Fn() + Sync),
+) -> Vec<Result<Value, DocError>> {
+    let mut out: Vec<Result<Value, DocError>> = scenes
+        .iter()
+        .map(|s| attractor_check(s, periods, limit).map(|()| Value::Null))
+        .collect();
+    let ok: Vec<usize> = (0..scenes.len()).filter(|&i| out[i].is_ok()).collect();
+    let Some(&first) = ok.first() else {
+        return out;
+    };
+    let model_scene = scenes[first];
+    debug_assert!(ok.iter().all(|&i| {
+        let mut a = scenes[i].spec().clone();
+        a.initial = model_scene.spec().initial;
+        a == *model_scene.spec()
+    }));
+    let opts = attractor_options(periods);
+    let shear = model_scene.spec().shear();
+    let tables: Vec<Value> = vesicle_ks::with_model!(model_scene, |model, y0| {
+        let map = StroboscopicMap::new(model, model_scene.method()).expect("checked periodic");
+        let init: Vec<(f64, _)> = ok
+            .iter()
+            .map(|&i| scene_start(scenes[i], &y0, map.theta_idx))
+            .collect();
+        find_attractors_each(&map, &shear, &init, &opts, tick)
+            .into_iter()
+            .map(|t| serde_json::to_value(t).expect("serialisable"))
+            .collect()
+    });
+    for (i, table) in ok.into_iter().zip(tables) {
+        out[i] = attractor_document(scenes[i], &table, &opts);
+    }
+    out
+}
+
+/// The checks of [`attractor`]: `periods` in range, periodic shear, the work limit.
+fn attractor_check(scene: &Scene, periods: usize, limit: f64) -> Result<(), DocError> {
     if !(1..=10_000_000).contains(&periods) {
         return Err(invalid(format!(
             "invalid periods = {periods}: allowed 1..=10000000"
@@ -277,9 +299,32 @@ pub fn attractor(scene: &Scene, periods: usize, limit: f64) -> Result<Value, Doc
         limit,
         format!("`attractor`: up to {periods} periods"),
     )?;
+    Ok(())
+}
+
+fn attractor_options(periods: usize) -> AttractorOptions {
     let mut opts = AttractorOptions::default();
     opts.convergence.max_periods = periods;
-    let table = attractor_table(scene, Starts::SceneInitial, &opts);
+    opts
+}
+
+/// The start `(theta/pi, state)` of `scene`'s initial block, in the state type of `like` (the
+/// model's `N`), labelled by its `theta/pi`.
+fn scene_start<const N: usize>(
+    scene: &Scene,
+    _like: &[f64; N],
+    theta_idx: usize,
+) -> (f64, [f64; N]) {
+    let y: [f64; N] = scene.initial_state();
+    (y[theta_idx] / std::f64::consts::PI, y)
+}
+
+/// [`attractor`]'s document from the one-start attractor table of `scene`.
+fn attractor_document(
+    scene: &Scene,
+    table: &Value,
+    opts: &AttractorOptions,
+) -> Result<Value, DocError> {
     let (x, code) = table["assignment"][0]
         .as_array()
         .map(|a| (a[0].clone(), a[1].as_i64().unwrap_or(-2)))
@@ -478,9 +523,9 @@ pub fn distribution_work(setup: &vesicle_ks::scene::NoiseSetup, method: DistMeth
 /// Lowest frequency the fold search follows the second cycle to.
 const FOLD_F_MIN: f64 = 1e-3;
 
-/// Estimated integrator steps of [`fold`]: a fixed-point search ([`search_periods`]) at each
+/// Estimated integrator steps of [`fold`]: a fixed-point search (`search_periods`) at each
 /// of the four start frequencies, then the continuation in `ln f` from the highest start down
-/// to [`FOLD_F_MIN`] with steps of `opts.max_step`, each corrector up to
+/// to `FOLD_F_MIN` (1e-3) with steps of `opts.max_step`, each corrector up to
 /// `opts.max_corrector_iterations` Newton iterations of 4 one-period maps (the map, its two
 /// Jacobian columns and `F_p`). A period at `f` costs [`work::periods`] of the model at `f`
 /// (its duration `1/f` grows as the branch goes down in f). The located event adds a

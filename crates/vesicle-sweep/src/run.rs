@@ -8,6 +8,7 @@ use crate::spec::Sweep;
 use rayon::prelude::*;
 use serde_json::json;
 use std::path::Path;
+use vesicle_ks::integrate::batch::MIN_LANE_STARTS;
 
 /// The manifest file of a sweep directory (a leading underscore: dataset readers skip it).
 pub const MANIFEST: &str = "_sweep.json";
@@ -48,19 +49,73 @@ pub fn plan(sweep: &Sweep, dir: &Path) -> Result<Vec<usize>, ShardError> {
 
 /// Evaluates the points of shard `k` (in parallel on the current rayon pool; each point is
 /// independent, so the rows do not depend on the thread count), calling `tick` per point.
+/// Where the analysis runs points together ([`crate::analysis::Analysis::runs_together`]),
+/// the points that differ only in their initial condition (the same values on every axis
+/// outside `initial.*`) are evaluated as one lane batch, each row the bits of its own
+/// evaluation; the rest one by one.
 pub fn shard_rows(sweep: &Sweep, k: usize, tick: &(dyn Fn() + Sync)) -> Vec<Row> {
-    sweep
-        .shard_points(k)
+    let points: Vec<usize> = sweep.shard_points(k).collect();
+    let groups = if sweep.analysis.runs_together() {
+        same_model_groups(sweep, &points)
+    } else {
+        points.iter().map(|&i| vec![i]).collect()
+    };
+    let mut rows: Vec<Row> = groups
         .into_par_iter()
-        .map(|i| {
-            let coords = sweep.coordinates(i);
-            let row = match sweep.scene(i) {
-                Ok(scene) => sweep.analysis.row(i, coords, &scene),
-                // Checked when the sweep was resolved; kept as a failed row, not a panic.
-                Err(e) => sweep.analysis.invalid_row(i, coords, e.to_string()),
-            };
-            tick();
-            row
+        .flat_map_iter(|group| {
+            let together = (group.len() > 1)
+                .then(|| {
+                    let points = group
+                        .iter()
+                        .map(|&i| sweep.scene(i).map(|s| (i, sweep.coordinates(i), s)))
+                        .collect::<Result<Vec<_>, _>>()
+                        .ok()?; // an invalid scene: the group goes one by one
+                    sweep.analysis.rows_together(&points, tick)
+                })
+                .flatten();
+            together.unwrap_or_else(|| group.iter().map(|&i| point_row(sweep, i, tick)).collect())
+        })
+        .collect();
+    rows.sort_by_key(|r| r.point);
+    rows
+}
+
+/// The row of point `i` evaluated alone.
+fn point_row(sweep: &Sweep, i: usize, tick: &(dyn Fn() + Sync)) -> Row {
+    let coords = sweep.coordinates(i);
+    let row = match sweep.scene(i) {
+        Ok(scene) => sweep.analysis.row(i, coords, &scene),
+        // Checked when the sweep was resolved; kept as a failed row, not a panic.
+        Err(e) => sweep.analysis.invalid_row(i, coords, e.to_string()),
+    };
+    tick();
+    row
+}
+
+/// The points of `points` grouped by their values on the axes outside `initial.*` (first
+/// appearance order); a group smaller than [`MIN_LANE_STARTS`] (a lane group with fewer busy
+/// lanes costs more than its trajectories alone) becomes one group per point.
+fn same_model_groups(sweep: &Sweep, points: &[usize]) -> Vec<Vec<usize>> {
+    let model_axes: Vec<usize> = (0..sweep.axes.len())
+        .filter(|&j| !sweep.axes[j].field.starts_with("initial."))
+        .collect();
+    let mut groups: Vec<(Vec<u64>, Vec<usize>)> = Vec::new();
+    for &i in points {
+        let c = sweep.coordinates(i);
+        let key: Vec<u64> = model_axes.iter().map(|&j| c[j].to_bits()).collect();
+        match groups.iter_mut().find(|g| g.0 == key) {
+            Some(g) => g.1.push(i),
+            None => groups.push((key, vec![i])),
+        }
+    }
+    groups
+        .into_iter()
+        .flat_map(|(_, g)| {
+            if g.len() >= MIN_LANE_STARTS {
+                vec![g]
+            } else {
+                g.into_iter().map(|i| vec![i]).collect()
+            }
         })
         .collect()
 }

@@ -11,18 +11,38 @@ use vesicle_sweep::{plan, run_local, DocError, Sweep, SweepSpec};
 
 /// A sweep over `axes` (JSON) of the trajectory summary of a small deformable scene.
 fn sweep(axes: &str, shard_size: usize) -> Result<Sweep, String> {
+    sweep_of(
+        r#"{"method": "rk4", "dt": 0.01}"#,
+        0.1,
+        1.0,
+        axes,
+        r#"{"kind": "summary"}"#,
+        shard_size,
+    )
+}
+
+/// A sweep of `analysis` over `axes` of a deformable scene (gamma_0 = 1, eta_in = 1) at
+/// frequency `f` to time `end`, with `integrator` (JSON).
+fn sweep_of(
+    integrator: &str,
+    f: f64,
+    end: f64,
+    axes: &str,
+    analysis: &str,
+    shard_size: usize,
+) -> Result<Sweep, String> {
     let text = format!(
         r#"{{
   "name": "test",
   "base": {{
     "vesicle": {{"reduced_volume": 0.9, "eta_in": 1.0, "eta_mb": 0.0, "shape": "deformable"}},
-    "flow": {{"mean": 0.0, "amplitude": 1.0, "frequency": 0.1}},
+    "flow": {{"mean": 0.0, "amplitude": 1.0, "frequency": {f}}},
     "initial": {{"alpha": 0.325, "theta": 0.0}},
-    "time": {{"end": 1.0, "samples": 3}},
-    "integrator": {{"method": "rk4", "dt": 0.01}}
+    "time": {{"end": {end}, "samples": 3}},
+    "integrator": {integrator}
   }},
   "axes": {axes},
-  "analysis": {{"kind": "summary"}},
+  "analysis": {analysis},
   "shard_size": {shard_size}
 }}"#
     );
@@ -153,4 +173,49 @@ fn a_directory_of_another_sweep_is_refused() {
     plan(&a, dir.path()).unwrap();
     let e = plan(&b, dir.path()).unwrap_err().to_string();
     assert!(e.contains("holds another sweep"), "{e}");
+}
+
+/// A sweep of `analysis` over the amplitude and the initial angle (dop853, f = 0.25, where
+/// TT and the cycle around -pi/2 coexist at amplitude 1): the points of one amplitude run
+/// together in one lane batch (`run::shard_rows`), and each row is, to the bit, the row of
+/// that point evaluated alone (`Analysis::row`), including its document.
+fn rows_together_and_alone(analysis: &str) -> Vec<serde_json::Value> {
+    let axes = r#"[
+        {"field": "flow.amplitude", "values": [0.5, 1.0]},
+        {"field": "initial.theta", "range": {"start": -1.5, "stop": 1.5, "num": 6}}
+    ]"#;
+    let dop853 = r#"{"method": "dop853", "rtol": 1e-9, "atol": 1e-11}"#;
+    let s = sweep_of(dop853, 0.25, 40.0, axes, analysis, 12).unwrap();
+    assert!(s.analysis.runs_together());
+    let together = vesicle_sweep::run::shard_rows(&s, 0, &|| {});
+    assert_eq!(together.len(), 12);
+    together
+        .iter()
+        .enumerate()
+        .map(|(i, row)| {
+            let alone = s.analysis.row(i, s.coordinates(i), &s.scene(i).unwrap());
+            assert_eq!(row.point, i);
+            assert_eq!(row.status, "ok", "{:?}", row.message);
+            assert_eq!(row, &alone, "point {i}");
+            serde_json::from_str(row.document.as_ref().unwrap()).unwrap()
+        })
+        .collect()
+}
+
+#[test]
+fn attractor_points_differing_only_in_the_initial_angle_run_together_with_their_own_bits() {
+    let docs = rows_together_and_alone(r#"{"kind": "attractor", "periods": 200}"#);
+    let classes: std::collections::BTreeSet<String> = docs
+        .iter()
+        .map(|d| d["attractor"]["class"].to_string())
+        .collect();
+    assert!(classes.len() >= 2, "both basins are sampled: {classes:?}");
+}
+
+#[test]
+fn summary_points_differing_only_in_the_initial_angle_run_together_with_their_own_bits() {
+    let docs = rows_together_and_alone(r#"{"kind": "summary"}"#);
+    assert!(docs
+        .iter()
+        .all(|d| d["stats"]["steps"].as_u64().unwrap() > 10));
 }

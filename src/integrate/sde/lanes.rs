@@ -117,13 +117,22 @@ fn advance<I: SdeIntegrator, P: ShearDrivenSde>(
                     let z = Lanes(std::array::from_fn(|l| rngs[l].normal()));
                     let noise = Lanes::splat(sigma) * (Lanes::splat(sqrt_h) * z);
                     let (g0, g1) = (rate_start[j], rate_end[j]);
-                    x = method.step(h, x, noise, |stage, y| {
-                        let g = match stage {
-                            StageTime::Start => g0,
-                            StageTime::End => g1,
-                        };
-                        Lanes::splat(g) * problem.drift_per_shear(y)
-                    });
+                    // `inline(always)`: a closure does not inherit `advance_avx2`'s target
+                    // features, so left to itself it stays a call compiled for the baseline
+                    // (2-wide SSE2 `cos`): 31 ns per trajectory-step, 20 ns inlined (issue 14).
+                    x = method.step(
+                        h,
+                        x,
+                        noise,
+                        #[inline(always)]
+                        |stage, y| {
+                            let g = match stage {
+                                StageTime::Start => g0,
+                                StageTime::End => g1,
+                            };
+                            Lanes::splat(g) * problem.drift_per_shear(y)
+                        },
+                    );
                 }
                 k0 += len as u64;
             }
