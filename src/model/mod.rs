@@ -18,7 +18,7 @@ pub mod shape;
 pub mod shear;
 pub mod trig;
 
-pub use clock::{Clock, Clocked};
+pub use clock::{Clock, Clocked, Watch, Watched};
 pub use geometry::EllipsoidFamily;
 use lanes::Real;
 pub use lanes::{LaneField, Lanes};
@@ -281,6 +281,21 @@ impl<S: ShapeFunctions> Deformable<S> {
 }
 
 impl<S: ShapeFunctions> Deformable<S> {
+    /// Eq. (5) and Eq. (3) from the shear rate `gamma`, `(sin 2theta, cos 2theta)`, `B` and the
+    /// restoring force `S`, on one `f64` or on lanes (the same operations in the same order, so
+    /// the same bits in every lane):
+    /// `d alpha/dt = wall (c S + gamma A1 sin 2theta)` with `wall = 1 - alpha^2/alpha_max^2`,
+    /// `d theta/dt = gamma/2 (B cos 2theta - 1)`.
+    #[inline(always)]
+    fn rhs_from<T: Real>(&self, alpha: T, gamma: T, (sin2, cos2): (T, T), b: T, s: T) -> [T; 2] {
+        let c = T::from;
+        let wall = c(1.0) - alpha * alpha * c(self.inv_alpha_max2);
+        [
+            wall * (c(self.relax) * s + gamma * c(self.coupling) * sin2),
+            c(0.5) * gamma * (b * cos2 - c(1.0)),
+        ]
+    }
+
     /// The Jacobian of Eq. (5) and Eq. (3) from the shear rate `gamma`, `(sin 2theta,
     /// cos 2theta)`, and `(value, slope)` of `B` and of the restoring force `S`, on one `f64`
     /// or on lanes (the same operations, so the same bits):
@@ -319,12 +334,8 @@ impl<S: ShapeFunctions> VectorField<2> for Deformable<S> {
         let gamma = self.shear.rate(t);
         let (sin2, cos2) = trig::sin_cos(2.0 * theta);
         let b = tumbling_value(&self.shape, self.viscosities, alpha);
-        let wall = 1.0 - alpha * alpha * self.inv_alpha_max2;
         let s = self.shape.restoring_force(alpha).value;
-        [
-            wall * (self.relax * s + gamma * self.coupling * sin2),
-            0.5 * gamma * (b * cos2 - 1.0),
-        ]
+        self.rhs_from(alpha, gamma, (sin2, cos2), b, s)
     }
 
     fn jacobian(&self, t: f64, y: &[f64; 2]) -> [[f64; 2]; 2] {
@@ -372,8 +383,7 @@ impl<S: ShapeFunctions> VectorField<2> for Deformable<S> {
 /// The right-hand side of [`VectorField::rhs`] on [`Lanes`]: the shear rate and
 /// `sin 2theta`, `cos 2theta` with the lane sine, `f2` by [`ShapeFunctions::f2_value_lanes`]
 /// (the paper's fit: with the lane `exp`), the rest of the shape functions lane by lane, and
-/// the combination lane-wise, every operation in the order of the scalar code (so the bits of
-/// `rhs` per lane; tested).
+/// the combination by the scalar code's own `rhs_from` (so the bits of `rhs` per lane; tested).
 impl<S: ShapeFunctions> LaneField<2> for Deformable<S> {
     #[inline(always)]
     fn rhs_lanes(&self, t: Lanes, y: &[Lanes; 2]) -> [Lanes; 2] {
@@ -385,11 +395,7 @@ impl<S: ShapeFunctions> LaneField<2> for Deformable<S> {
             tumbling_value_from(&self.shape, self.viscosities, a, f2)
         });
         let s = alpha.map(|a| self.shape.restoring_force(a).value);
-        let wall = Lanes::splat(1.0) - alpha * alpha * Lanes::splat(self.inv_alpha_max2);
-        [
-            wall * (Lanes::splat(self.relax) * s + gamma * Lanes::splat(self.coupling) * sin2),
-            Lanes::splat(0.5) * gamma * (b * cos2 - Lanes::splat(1.0)),
-        ]
+        self.rhs_from(alpha, gamma, (sin2, cos2), b, s)
     }
 
     /// [`VectorField::jacobian`] on lanes: the shear rate and `sin 2theta`, `cos 2theta` on

@@ -564,7 +564,10 @@ impl Scene {
         clock: &Clock,
     ) -> Result<Trajectory, IntegrateError> {
         crate::with_model!(self, |model, y0| self.run_reduced(
-            &Clocked { model, clock },
+            &Clocked {
+                model,
+                watch: clock
+            },
             y0,
             method
         ))

@@ -2,7 +2,7 @@
 //! evaluates, so that `wall / (RHS evaluations x cost)` compares a run with the work it
 //! cannot avoid (issue 14: the explicit pairs' overhead target).
 //!
-//! The scene is run once with its model wrapped in a recorder, which stores `(t, y)` of every
+//! The scene is run once with its model watched ([`Watched`]) by a record that stores `(t, y)` of every
 //! evaluation: every stage of every step, rejected steps included, in the order the
 //! integrator asked for them. The model is then timed on exactly that sequence, two ways:
 //!
@@ -24,7 +24,7 @@ use serde::Serialize;
 use std::sync::Mutex;
 use std::time::Instant;
 use vesicle_ks::integrate::{IntegrateError, Method};
-use vesicle_ks::model::{DomainViolation, ShearProtocol, VectorField};
+use vesicle_ks::model::{VectorField, Watch, Watched};
 use vesicle_ks::scene::Scene;
 
 /// States per timed chunk.
@@ -43,33 +43,14 @@ pub struct RhsCost {
     pub states: usize,
 }
 
-/// `model`, storing the time and state of every evaluation.
-struct Recorder<'a, M, const N: usize> {
-    model: &'a M,
-    states: Mutex<Vec<(f64, [f64; N])>>,
-}
+/// Stores the time and state of every evaluation of a [`Watched`] model.
+struct Record<const N: usize>(Mutex<Vec<(f64, [f64; N])>>);
 
-impl<const N: usize, M: VectorField<N>> VectorField<N> for Recorder<'_, M, N> {
-    fn rhs(&self, t: f64, y: &[f64; N]) -> [f64; N] {
-        if let Ok(mut s) = self.states.lock() {
+impl<const N: usize> Watch<N> for Record<N> {
+    fn evaluated(&self, t: f64, y: &[f64; N]) {
+        if let Ok(mut s) = self.0.lock() {
             s.push((t, *y));
         }
-        self.model.rhs(t, y)
-    }
-    fn jacobian(&self, t: f64, y: &[f64; N]) -> [[f64; N]; N] {
-        self.model.jacobian(t, y)
-    }
-    fn domain_violation(&self, y: &[f64; N]) -> Option<DomainViolation> {
-        self.model.domain_violation(y)
-    }
-    fn observe(&self, y: &[f64; N]) -> (f64, f64) {
-        self.model.observe(y)
-    }
-    fn names(&self) -> [&'static str; N] {
-        self.model.names()
-    }
-    fn shear(&self) -> Option<ShearProtocol> {
-        self.model.shear()
     }
 }
 
@@ -77,12 +58,13 @@ impl<const N: usize, M: VectorField<N>> VectorField<N> for Recorder<'_, M, N> {
 /// scene evaluates (module docs).
 pub fn rhs_cost(scene: &Scene, method: &Method) -> Result<RhsCost, IntegrateError> {
     vesicle_ks::with_model!(scene, |model, y0| {
-        let rec = Recorder {
+        let record = Record(Mutex::new(Vec::new()));
+        let watched = Watched {
             model,
-            states: Mutex::new(Vec::new()),
+            watch: &record,
         };
-        scene.run_on(&rec, y0, method)?;
-        let states = rec.states.into_inner().unwrap_or_default();
+        scene.run_on(&watched, y0, method)?;
+        let states = record.0.into_inner().unwrap_or_default();
         Ok(RhsCost {
             chained: per_evaluation(&states, |chunk| {
                 let mut carry = 0.0;
@@ -131,7 +113,7 @@ mod tests {
     use vesicle_ks::integrate::{Explicit, Pair};
     use vesicle_ks::scene::SceneFile;
 
-    /// The recorder sees every evaluation: as many states as the run's own RHS count
+    /// The record sees every evaluation: as many states as the run's own RHS count
     /// (an exact count, no timing), and both costs are positive and finite.
     #[test]
     fn records_every_stage_state() {
