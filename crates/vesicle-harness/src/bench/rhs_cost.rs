@@ -2,9 +2,10 @@
 //! evaluates, so that `wall / (RHS evaluations x cost)` compares a run with the work it
 //! cannot avoid (issue 14: the explicit pairs' overhead target).
 //!
-//! The scene is run once with its model watched ([`Watched`]) by a record that stores `(t, y)` of every
-//! evaluation: every stage of every step, rejected steps included, in the order the
-//! integrator asked for them. The model is then timed on exactly that sequence, two ways:
+//! The scene is run once with its model watched ([`Watched`]) by a record that stores
+//! `(t, y)` of every evaluation: every stage of every step, rejected steps included, in the
+//! order the integrator asked for them. The model is then timed on exactly that sequence, two
+//! ways:
 //!
 //! - **chained:** each evaluation's input depends on the previous result
 //!   (`y[0] + 0 * v_prev[0]`, exact for finite `v`), as consecutive stages of a step do, so
