@@ -304,7 +304,7 @@ where
     M: VectorField<N>,
 {
     let h = solver.state().h;
-    if h.is_finite() && h > 1e-14 * t0.abs().max(1.0) {
+    if h.is_finite() && h > super::explicit::step_floor(t0) {
         return 0;
     }
     let y0: [f64; N] = std::array::from_fn(|i| solver.state().y[i]);
@@ -373,7 +373,7 @@ where
                 // collapsed (diffsol's explicit schemes would go on at h = 0 until max_steps):
                 // the same underflow test as our own loop's.
                 if !matches!(reason, OdeSolverStopReason::TstopReached)
-                    && t - t_before <= 1e-14 * t.abs().max(1.0)
+                    && t - t_before <= super::explicit::step_floor(t)
                 {
                     return Err(IntegrateError::StepSizeUnderflow {
                         t,

@@ -366,6 +366,13 @@ fn rms<const N: usize>(v: &[f64; N], y: &[f64; N], rtol: f64, atol: f64) -> f64 
     (s / N as f64).sqrt()
 }
 
+/// The smallest step size at time `t` that is still a step, `1e-14 max(1, |t|)` (about 45
+/// ulp of `t`): a step at or below it is the step size having collapsed
+/// ([`IntegrateError::StepSizeUnderflow`]), here and in the diffsol drivers.
+pub(crate) fn step_floor(t: f64) -> f64 {
+    1e-14 * t.abs().max(1.0)
+}
+
 /// Hairer's initial step estimate (*Solving ODEs I*, Sec. II.4, "starting step size") for a
 /// method of order `order` at tolerances `(rtol, atol)`: a trial Euler step that leaves the
 /// model's domain gives a hundredth of the trial step instead of its second-derivative
@@ -518,7 +525,7 @@ impl<'s, const N: usize> Run<'s, N> {
         let (h, last) = self.control.landing(self.h, stop - self.t);
         // Underflow is the controller's step collapsing. A short step that only lands on a
         // stop close by (a span of 1e-14, say) is not one: it is taken.
-        if h.is_nan() || (!last && h <= 1e-14 * self.t.abs().max(1.0)) {
+        if h.is_nan() || (!last && h <= step_floor(self.t)) {
             return Err(IntegrateError::StepSizeUnderflow {
                 t: self.t,
                 h,
