@@ -443,23 +443,22 @@ fn summary_document(scene: &Scene, traj: Trajectory) -> Result<Value, DocError> 
 /// [`Analysis::Summary`] of each of `scenes` (differing only in `initial`), the runs in lane
 /// batches ([`Scene::run_batch`], each run the bits of its own [`Scene::run`]).
 fn summary_each(scenes: &[&Scene], limit: f64) -> Vec<Result<Value, DocError>> {
-    let mut out: Vec<Result<Value, DocError>> = scenes
-        .iter()
-        .map(|s| summary_check(s, limit).map(|()| Value::Null))
-        .collect();
-    let ok: Vec<usize> = (0..scenes.len()).filter(|&i| out[i].is_ok()).collect();
-    let Some(&first) = ok.first() else {
-        return out;
-    };
-    let model_scene = scenes[first];
-    let starts: Vec<InitialSpec> = ok.iter().map(|&i| scenes[i].spec().initial).collect();
-    let runs = model_scene.run_batch(model_scene.method(), &starts);
-    for (i, run) in ok.into_iter().zip(runs) {
-        out[i] = run
-            .map_err(DocError::from)
-            .and_then(|traj| summary_document(scenes[i], traj));
-    }
-    out
+    documents::checked_together(
+        scenes,
+        |s| summary_check(s, limit),
+        |model_scene, passed| {
+            let starts: Vec<InitialSpec> = passed.iter().map(|s| s.spec().initial).collect();
+            let runs = model_scene.run_batch(model_scene.method(), &starts);
+            passed
+                .iter()
+                .zip(runs)
+                .map(|(s, run)| {
+                    run.map_err(DocError::from)
+                        .and_then(|traj| summary_document(s, traj))
+                })
+                .collect()
+        },
+    )
 }
 
 /// Runs `f`, returning a panic in it (a kernel bug; user input never panics) as its message.

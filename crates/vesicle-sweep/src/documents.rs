@@ -253,35 +253,58 @@ pub fn attractor_each(
     limit: f64,
     tick: &(dyn Fn() + Sync),
 ) -> Vec<Result<Value, DocError>> {
+    let opts = attractor_options(periods);
+    checked_together(
+        scenes,
+        |s| attractor_check(s, periods, limit),
+        |model_scene, passed| {
+            let shear = model_scene.spec().shear();
+            let tables: Vec<Value> = vesicle_ks::with_model!(model_scene, |model, _y0| {
+                let map =
+                    StroboscopicMap::new(model, model_scene.method()).expect("checked periodic");
+                let init: Vec<(f64, _)> = passed
+                    .iter()
+                    .map(|s| scene_start(s, map.theta_idx))
+                    .collect();
+                find_attractors_each(&map, &shear, &init, &opts, tick)
+                    .into_iter()
+                    .map(|t| serde_json::to_value(t).expect("serialisable"))
+                    .collect()
+            });
+            passed
+                .iter()
+                .zip(tables)
+                .map(|(s, table)| attractor_document(s, &table, &opts))
+                .collect()
+        },
+    )
+}
+
+/// Each of `scenes` (differing only in their `initial` block) through `check`, and those that
+/// pass evaluated together by `batch(model_scene, passed)`, one result per passed scene in
+/// order (`model_scene` is the first that passed: their common model and integrator). A scene
+/// refused by `check` is that scene's error only.
+pub(crate) fn checked_together(
+    scenes: &[&Scene],
+    check: impl Fn(&Scene) -> Result<(), DocError>,
+    batch: impl FnOnce(&Scene, &[&Scene]) -> Vec<Result<Value, DocError>>,
+) -> Vec<Result<Value, DocError>> {
     let mut out: Vec<Result<Value, DocError>> = scenes
         .iter()
-        .map(|s| attractor_check(s, periods, limit).map(|()| Value::Null))
+        .map(|s| check(s).map(|()| Value::Null))
         .collect();
     let ok: Vec<usize> = (0..scenes.len()).filter(|&i| out[i].is_ok()).collect();
-    let Some(&first) = ok.first() else {
+    let passed: Vec<&Scene> = ok.iter().map(|&i| scenes[i]).collect();
+    let Some(&model_scene) = passed.first() else {
         return out;
     };
-    let model_scene = scenes[first];
-    debug_assert!(ok.iter().all(|&i| {
-        let mut a = scenes[i].spec().clone();
+    debug_assert!(passed.iter().all(|s| {
+        let mut a = s.spec().clone();
         a.initial = model_scene.spec().initial;
         a == *model_scene.spec()
     }));
-    let opts = attractor_options(periods);
-    let shear = model_scene.spec().shear();
-    let tables: Vec<Value> = vesicle_ks::with_model!(model_scene, |model, y0| {
-        let map = StroboscopicMap::new(model, model_scene.method()).expect("checked periodic");
-        let init: Vec<(f64, _)> = ok
-            .iter()
-            .map(|&i| scene_start(scenes[i], &y0, map.theta_idx))
-            .collect();
-        find_attractors_each(&map, &shear, &init, &opts, tick)
-            .into_iter()
-            .map(|t| serde_json::to_value(t).expect("serialisable"))
-            .collect()
-    });
-    for (i, table) in ok.into_iter().zip(tables) {
-        out[i] = attractor_document(scenes[i], &table, &opts);
+    for (i, result) in ok.into_iter().zip(batch(model_scene, &passed)) {
+        out[i] = result;
     }
     out
 }
@@ -308,13 +331,9 @@ fn attractor_options(periods: usize) -> AttractorOptions {
     opts
 }
 
-/// The start `(theta/pi, state)` of `scene`'s initial block, in the state type of `like` (the
-/// model's `N`), labelled by its `theta/pi`.
-fn scene_start<const N: usize>(
-    scene: &Scene,
-    _like: &[f64; N],
-    theta_idx: usize,
-) -> (f64, [f64; N]) {
+/// The start `(theta/pi, state)` of `scene`'s initial block in the model's state (`N`
+/// components, `theta` at `theta_idx`), labelled by its `theta/pi`.
+fn scene_start<const N: usize>(scene: &Scene, theta_idx: usize) -> (f64, [f64; N]) {
     let y: [f64; N] = scene.initial_state();
     (y[theta_idx] / std::f64::consts::PI, y)
 }

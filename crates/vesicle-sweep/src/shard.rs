@@ -1,7 +1,8 @@
 //! The one shard writer (and reader) of a sweep dataset: Parquet, one file per shard, written
 //! to a temporary file, synced and renamed into place, so a shard file either is complete or
 //! does not exist. The CLI (`vesicle sweep`) and the Python package (`vesicle_ks.sweep`, a
-//! Dask task per shard) both write through [`encode`] and [`write_atomic`], so the two give the same files.
+//! Dask task per shard) both write through [`encode`] and [`write_atomic`], so the two give
+//! the same files.
 //!
 //! Columns, one row per point: `point` (int64), one float64 column per axis named by its
 //! field (`flow.frequency`), `status` (`ok` / `failed`), `message` (null when ok), the
