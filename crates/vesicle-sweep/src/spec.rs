@@ -136,6 +136,32 @@ fn err(message: impl Into<String>) -> SpecError {
     SpecError(message.into())
 }
 
+/// Longest allowed `name`, in bytes.
+pub const MAX_NAME_BYTES: usize = 200;
+
+/// Checks a sweep's `name`: it names the plot's files (`NAME.png`, ...) inside the output
+/// folder, so it must be one plain file name that cannot leave that folder: 1 to
+/// [`MAX_NAME_BYTES`] bytes, no `/`, `\` or `:`, no control characters, not starting with `.`
+/// (so neither `.` nor `..`, nor a hidden file). The message names the field and what is
+/// allowed.
+pub fn check_name(name: &str) -> Result<(), String> {
+    let allowed = format!(
+        "allowed: a plain file name of 1 to {MAX_NAME_BYTES} bytes, without `/`, `\\`, `:` or control characters, not starting with `.`"
+    );
+    let bad = name.is_empty()
+        || name.len() > MAX_NAME_BYTES
+        || name.starts_with('.')
+        || name
+            .chars()
+            .any(|c| matches!(c, '/' | '\\' | ':') || c.is_control())
+        || Path::new(name).is_absolute()
+        || Path::new(name).components().count() != 1;
+    if bad {
+        return Err(format!("invalid name = {name:?}: {allowed}"));
+    }
+    Ok(())
+}
+
 impl RangeSpec {
     fn values(&self, field: &str) -> Result<Vec<f64>, SpecError> {
         let (a, b, n) = (self.start, self.stop, self.num);
@@ -203,6 +229,9 @@ impl SweepSpec {
     }
 
     fn resolve_with(&self, spec_dir: &Path, check_points: bool) -> Result<Sweep, SpecError> {
+        if let Some(name) = &self.name {
+            check_name(name).map_err(|m| err(format!("field `name`: {m}")))?;
+        }
         let base = match &self.base {
             Value::String(p) => {
                 let path = spec_dir.join(p);

@@ -11,6 +11,7 @@ use vesicle_plot::{Figure, Panel, Series};
 use vesicle_sweep::analysis::Analysis;
 use vesicle_sweep::run::MANIFEST;
 use vesicle_sweep::shard::{read_rows, shard_path, ShardError};
+use vesicle_sweep::spec::check_name;
 
 /// Rows as JSON objects (column name -> value).
 type JsonRows = Vec<serde_json::Map<String, serde_json::Value>>;
@@ -101,16 +102,32 @@ pub fn run(args: SweepArgs) -> Result<(), Failure> {
 
 /// The rows of every shard of a finished sweep, with the manifest.
 fn dataset(dir: &Path) -> Result<(serde_json::Value, JsonRows), Failure> {
-    let manifest = dir.join(MANIFEST);
-    let text = std::fs::read_to_string(&manifest).map_err(|e| {
+    let manifest_path = dir.join(MANIFEST);
+    let text = std::fs::read_to_string(&manifest_path).map_err(|e| {
         Failure::invalid(format!(
             "{} is not a sweep directory ({}: {e})",
             dir.display(),
-            manifest.display()
+            manifest_path.display()
         ))
     })?;
     let manifest: serde_json::Value =
         serde_json::from_str(&text).map_err(|e| Failure::invalid(format!("{}: {e}", MANIFEST)))?;
+    // The name makes the plot's file names: one that could leave the plot folder (a manifest
+    // edited by hand, or written before names were checked) is refused before any work.
+    if let Some(name) = manifest["sweep"].get("name").filter(|n| !n.is_null()) {
+        let name = name.as_str().ok_or_else(|| {
+            Failure::invalid(format!(
+                "{}: field `sweep.name`: not a string",
+                manifest_path.display()
+            ))
+        })?;
+        check_name(name).map_err(|m| {
+            Failure::invalid(format!(
+                "{}: field `sweep.name`: {m}",
+                manifest_path.display()
+            ))
+        })?;
+    }
     let shards = manifest["shards"].as_u64().unwrap_or(0) as usize;
     let mut rows = Vec::new();
     for k in 0..shards {
@@ -218,6 +235,18 @@ fn plot(dir: &Path, color: Option<&str>, out: Option<&Path>) -> Result<(), Failu
         panel = panel.with(Series::points(label, x, y).color(i));
     }
     let out = out.map(PathBuf::from).unwrap_or_else(|| dir.join("_plot"));
+    // Every file the figure writes is `out/NAME.ext`, directly in `out` (the name was checked
+    // with the manifest; this guards the paths themselves).
+    for ext in ["png", "svg", "json"] {
+        let file = out.join(format!("{name}.{ext}"));
+        if file.parent() != Some(out.as_path()) || check_name(&format!("{name}.{ext}")).is_err() {
+            return Err(Failure::invalid(format!(
+                "refusing to write {}: outside {}",
+                file.display(),
+                out.display()
+            )));
+        }
+    }
     std::fs::create_dir_all(&out)
         .map_err(|e| Failure::invalid(format!("cannot create {}: {e}", out.display())))?;
     let caption = format!(
