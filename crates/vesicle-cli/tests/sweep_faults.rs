@@ -169,3 +169,122 @@ fn sweep_plot_refuses_a_manifest_name_that_leaves_the_plot_folder() {
     assert_eq!(tree(root.path()), before, "sweep plot wrote a file");
     assert!(!Path::new("/tmp/vesicle-victim.png").exists());
 }
+
+// ---- 2. one sweep per dataset folder; --out named for what it is ----
+
+/// `--out` at a regular file, `/dev/null`, a dangling link or a folder of the user's own files
+/// is refused with what it is (not "File exists"), and nothing is written there.
+#[test]
+fn sweep_refuses_an_out_that_is_not_a_new_empty_or_own_folder() {
+    let root = tempfile::tempdir().unwrap();
+    let spec = write(root.path(), "spec.json", &spec_text("", "[1.0, 8.0]", 2));
+    let file = write(root.path(), "file", "mine");
+    let dangling = root.path().join("dangling");
+    std::os::unix::fs::symlink(root.path().join("nowhere"), &dangling).unwrap();
+    let mine = root.path().join("mine");
+    std::fs::create_dir(&mine).unwrap();
+    write(&mine, "data.csv", "mine");
+    for (out, what) in [
+        (file.as_path(), "a regular file, not a folder"),
+        (Path::new("/dev/null"), "a device"),
+        (dangling.as_path(), "dangling symbolic link"),
+        (mine.as_path(), "not empty"),
+    ] {
+        let run = sweep(&spec, out, &[]);
+        let e = stderr(&run);
+        assert!(!run.status.success(), "{}: accepted", out.display());
+        assert!(e.contains(what) && !e.contains("File exists"), "{e}");
+    }
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "mine");
+    assert!(!root.path().join("nowhere").exists());
+    assert_eq!(tree(&mine), [mine.join("data.csv")]);
+}
+
+/// A second sweep of another spec into a dataset folder is refused before it writes anything,
+/// and the same spec again resumes (computes nothing).
+#[test]
+fn a_second_spec_into_a_dataset_folder_writes_nothing() {
+    let root = tempfile::tempdir().unwrap();
+    let one = write(root.path(), "one.json", &spec_text("", "[1.0, 8.0]", 2));
+    let two = write(root.path(), "two.json", &spec_text("", "[2.0, 8.0]", 2));
+    let data = root.path().join("data");
+    assert_ok(&sweep(&one, &data, &[]));
+    let before: Vec<(PathBuf, Vec<u8>)> = tree(&data)
+        .into_iter()
+        .map(|p| (p.clone(), std::fs::read(&p).unwrap()))
+        .collect();
+    let run = sweep(&two, &data, &[]);
+    assert!(!run.status.success());
+    assert!(
+        stderr(&run).contains("holds another sweep"),
+        "{}",
+        stderr(&run)
+    );
+    let after: Vec<(PathBuf, Vec<u8>)> = tree(&data)
+        .into_iter()
+        .map(|p| (p.clone(), std::fs::read(&p).unwrap()))
+        .collect();
+    assert_eq!(before, after);
+    let again = sweep(&one, &data, &[]);
+    assert_ok(&again);
+    assert!(
+        stderr(&again).contains("computed 0 shards"),
+        "{}",
+        stderr(&again)
+    );
+}
+
+// ---- 3. shards verified before they are drawn ----
+
+/// `sweep plot` draws only a complete, verified dataset: a shard of another spec (eta_in = 2
+/// copied into an eta_in = 1 dataset was drawn, exit 0), a shard copied over another, and a
+/// flipped bit are each refused with the shard named, and no figure is written.
+#[test]
+fn sweep_plot_refuses_a_shard_that_does_not_verify() {
+    let root = tempfile::tempdir().unwrap();
+    let one = write(
+        root.path(),
+        "one.json",
+        &spec_text("", "[1.0, 4.0, 8.0]", 2),
+    );
+    let two = write(
+        root.path(),
+        "two.json",
+        &spec_text("", "[1.0, 4.0, 8.0]", 2).replace(r#""eta_in": 1.0"#, r#""eta_in": 2.0"#),
+    );
+    let (a, b) = (root.path().join("a"), root.path().join("b"));
+    assert_ok(&sweep(&one, &a, &[]));
+    assert_ok(&sweep(&two, &b, &[]));
+    let shard = |dir: &Path, k: usize| dir.join(format!("shard-{k:06}.parquet"));
+    let digest = |dir: &Path, k: usize| dir.join(format!("_digests/shard-{k:06}.parquet.sha256"));
+    let good: Vec<Vec<u8>> = (0..3)
+        .map(|k| std::fs::read(shard(&a, k)).unwrap())
+        .collect();
+    let restore = || {
+        for (k, bytes) in good.iter().enumerate() {
+            std::fs::write(shard(&a, k), bytes).unwrap();
+        }
+    };
+    let plot = || vesicle(&["sweep", "plot", a.to_str().unwrap()]);
+    // the foreign shard with its digest
+    std::fs::copy(shard(&b, 1), shard(&a, 1)).unwrap();
+    let saved = std::fs::read(digest(&a, 1)).unwrap();
+    std::fs::copy(digest(&b, 1), digest(&a, 1)).unwrap();
+    assert_refused(&plot(), &["shard-000001.parquet", "another sweep"]);
+    std::fs::write(digest(&a, 1), saved).unwrap();
+    restore();
+    // shard 0 copied over shard 2
+    std::fs::copy(shard(&a, 0), shard(&a, 2)).unwrap();
+    assert_refused(&plot(), &["shard-000002.parquet", "1 of 3 shards"]);
+    restore();
+    // one bit
+    let mut bytes = good[0].clone();
+    let at = bytes.len() / 2;
+    bytes[at] ^= 1;
+    std::fs::write(shard(&a, 0), bytes).unwrap();
+    assert_refused(&plot(), &["shard-000000.parquet", "digest"]);
+    assert!(!a.join("_plot").exists(), "a figure was drawn");
+    restore();
+    assert_ok(&plot());
+    assert!(a.join("_plot").exists());
+}

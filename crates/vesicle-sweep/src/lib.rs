@@ -14,6 +14,7 @@
 //! runs. A finished shard is never recomputed.
 
 pub mod analysis;
+pub mod digest;
 pub mod documents;
 pub mod run;
 pub mod shard;

@@ -3,7 +3,7 @@
 //! local runner calls the same function for each pending shard in turn.
 
 use crate::analysis::Row;
-use crate::shard::{encode, is_done, shard_path, write_atomic, ShardError};
+use crate::shard::{encode, is_done, verify_shard, write_shard, ShardError};
 use crate::spec::Sweep;
 use rayon::prelude::*;
 use serde_json::json;
@@ -15,36 +15,177 @@ pub const MANIFEST: &str = "_sweep.json";
 
 /// Prepares `dir` for `sweep`: creates it, writes the manifest (the resolved sweep and its
 /// hash) or checks that an existing one is of the same sweep, and returns the shards still to
-/// do. A directory holding another sweep is refused, so two datasets are never mixed.
+/// do. `dir` must be new, empty (names starting with `.` aside: dataset readers skip them), or
+/// a dataset of this very sweep; anything else is refused before a file is written, so two
+/// datasets are never mixed. The manifest is created exclusively (complete, under its final
+/// name, by a hard link that fails when the name exists), so of two sweeps started at once
+/// into one new folder exactly one gets it and the other is refused.
 pub fn plan(sweep: &Sweep, dir: &Path) -> Result<Vec<usize>, ShardError> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| ShardError(format!("cannot create {}: {e}", dir.display())))?;
-    let manifest = dir.join(MANIFEST);
+    prepare_dir(dir)?;
     let hash = sweep.hash();
-    match std::fs::read_to_string(&manifest) {
-        Ok(text) => {
-            let old: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
-            if old.get("spec_hash").and_then(|h| h.as_str()) != Some(hash.as_str()) {
+    let doc = json!({
+        "spec_hash": hash,
+        "points": sweep.points(),
+        "shards": sweep.shards(),
+        "sweep": sweep,
+    });
+    let text = doc.to_string() + "\n";
+    // A few rounds at most: another writer may create the manifest between our look and our
+    // link, and then we read it again.
+    for _ in 0..8 {
+        if let Some(old) = read_manifest(dir)? {
+            check_same(dir, &old, &hash)?;
+            return Ok((0..sweep.shards())
+                .filter(|&k| verify_shard(dir, k, &hash, sweep.shard_points(k)).is_err())
+                .collect());
+        }
+        if let Some(foreign) = foreign_entry(dir)? {
+            if foreign != MANIFEST {
                 return Err(ShardError(format!(
-                    "{} holds another sweep (spec hash {}; this one is {hash}): choose another --out or remove it",
-                    dir.display(),
-                    old.get("spec_hash").and_then(|h| h.as_str()).unwrap_or("unreadable")
+                    "{} is not empty and holds no sweep (it has `{foreign}` and no {MANIFEST}): --out must be a new or empty folder, or a dataset of this sweep",
+                    dir.display()
                 )));
             }
+            continue; // the manifest appeared: read it
         }
-        Err(_) => {
-            let doc = json!({
-                "spec_hash": hash,
-                "points": sweep.points(),
-                "shards": sweep.shards(),
-                "sweep": sweep,
-            });
-            write_atomic(&manifest, (doc.to_string() + "\n").as_bytes())?;
+        if create_exclusive(&dir.join(MANIFEST), text.as_bytes())? {
+            return Ok((0..sweep.shards()).collect());
         }
     }
-    Ok((0..sweep.shards())
-        .filter(|&k| !is_done(sweep, dir, k))
-        .collect())
+    Err(ShardError(format!(
+        "{}: cannot read or create {MANIFEST} (is another process changing this folder?)",
+        dir.display()
+    )))
+}
+
+/// Checks that `dir` is a folder or can be one, and creates it: a regular file, a device, or
+/// a link to one, and a dangling link, are refused with what they are.
+fn prepare_dir(dir: &Path) -> Result<(), ShardError> {
+    let refuse = |what: &str| {
+        ShardError(format!(
+            "invalid --out {}: {what}; --out must be a new or empty folder, or a dataset of this sweep",
+            dir.display()
+        ))
+    };
+    match std::fs::symlink_metadata(dir) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        Err(e) => return Err(ShardError(format!("cannot read {}: {e}", dir.display()))),
+        Ok(meta) => {
+            let (meta, link) = if meta.file_type().is_symlink() {
+                match std::fs::metadata(dir) {
+                    Ok(m) => (m, "a symbolic link to "),
+                    Err(_) => {
+                        return Err(refuse(
+                            "a dangling symbolic link (its target does not exist)",
+                        ))
+                    }
+                }
+            } else {
+                (meta, "")
+            };
+            let ft = meta.file_type();
+            if !ft.is_dir() {
+                let what = if ft.is_file() {
+                    "a regular file"
+                } else {
+                    "a device or other special file"
+                };
+                return Err(refuse(&format!("{link}{what}, not a folder")));
+            }
+        }
+    }
+    std::fs::create_dir_all(dir)
+        .map_err(|e| ShardError(format!("cannot create {}: {e}", dir.display())))
+}
+
+/// The manifest of `dir` as JSON, None when there is none.
+fn read_manifest(dir: &Path) -> Result<Option<serde_json::Value>, ShardError> {
+    let path = dir.join(MANIFEST);
+    match std::fs::read_to_string(&path) {
+        Ok(text) => Ok(Some(serde_json::from_str(&text).unwrap_or_default())),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(ShardError(format!("cannot read {}: {e}", path.display()))),
+    }
+}
+
+/// Refuses a manifest of another sweep.
+fn check_same(dir: &Path, manifest: &serde_json::Value, hash: &str) -> Result<(), ShardError> {
+    let old = manifest.get("spec_hash").and_then(|h| h.as_str());
+    if old != Some(hash) {
+        return Err(ShardError(format!(
+            "{} holds another sweep (spec hash {}; this one is {hash}): choose another --out or remove it",
+            dir.display(),
+            old.unwrap_or("unreadable")
+        )));
+    }
+    Ok(())
+}
+
+/// Checks that `dir` holds the manifest of `sweep` (what [`plan`] writes): a shard is written
+/// only into the dataset of its own sweep.
+pub fn check_manifest(sweep: &Sweep, dir: &Path) -> Result<(), ShardError> {
+    match read_manifest(dir)? {
+        Some(m) => check_same(dir, &m, &sweep.hash()),
+        None => Err(ShardError(format!(
+            "{} holds no {MANIFEST}: plan the sweep first (`vesicle sweep`, `vesicle_ks.sweep`)",
+            dir.display()
+        ))),
+    }
+}
+
+/// The first entry of `dir` (sorted) whose name does not start with `.`, if any.
+fn foreign_entry(dir: &Path) -> Result<Option<String>, ShardError> {
+    let entries = std::fs::read_dir(dir)
+        .map_err(|e| ShardError(format!("cannot list {}: {e}", dir.display())))?;
+    let mut names: Vec<String> = entries
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| !n.starts_with('.'))
+        .collect();
+    names.sort();
+    // The manifest first: its presence means "read it again", not "foreign".
+    Ok(names
+        .iter()
+        .find(|n| n.as_str() == MANIFEST)
+        .or(names.first())
+        .cloned())
+}
+
+/// Creates `path` with `bytes` only if it does not exist, complete when it appears: written to
+/// a temporary dot file beside it, synced, and hard-linked to `path` (which fails when `path`
+/// exists). Where the file system has no hard links, an exclusive create, then the bytes.
+/// Returns false when `path` already existed.
+fn create_exclusive(path: &Path, bytes: &[u8]) -> Result<bool, ShardError> {
+    use std::io::Write;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let io = |e: std::io::Error| ShardError(format!("cannot write {}: {e}", path.display()));
+    let mut tmp = tempfile::Builder::new()
+        .prefix(&format!(".{MANIFEST}."))
+        .suffix(".tmp")
+        .tempfile_in(dir)
+        .map_err(io)?;
+    tmp.write_all(bytes)
+        .and_then(|_| tmp.as_file().sync_all())
+        .map_err(io)?;
+    match std::fs::hard_link(tmp.path(), path) {
+        Ok(()) => Ok(true),
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Ok(false),
+        Err(_) => {
+            // No hard links here: an exclusive create (a reader may briefly see it short).
+            match std::fs::OpenOptions::new()
+                .write(true)
+                .create_new(true)
+                .open(path)
+            {
+                Ok(mut f) => {
+                    f.write_all(bytes).and_then(|_| f.sync_all()).map_err(io)?;
+                    Ok(true)
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Ok(false),
+                Err(e) => Err(io(e)),
+            }
+        }
+    }
 }
 
 /// Evaluates the points of shard `k` (in parallel on the current rayon pool; each point is
@@ -134,11 +275,12 @@ pub fn run_shard(
             sweep.shards()
         )));
     }
+    check_manifest(sweep, dir)?;
     if is_done(sweep, dir, k) {
         return Ok(false);
     }
     let rows = shard_rows(sweep, k, tick);
-    write_atomic(&shard_path(dir, k), &encode(sweep, k, &rows)?)?;
+    write_shard(dir, k, &encode(sweep, k, &rows)?)?;
     Ok(true)
 }
 

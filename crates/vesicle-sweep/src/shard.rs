@@ -208,24 +208,129 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ShardError> {
     vesicle_harness::output::write_file(path, bytes).map_err(|e| ShardError(e.to_string()))
 }
 
-/// The spec hash in a shard file's metadata, or None when the file is missing or is not a
-/// readable shard (then it is recomputed).
-pub fn shard_hash(path: &Path) -> Option<String> {
-    let file = File::open(path).ok()?;
-    let reader = SerializedFileReader::new(file).ok()?;
+/// The folder of the shards' content digests (a leading underscore: dataset readers skip it).
+pub const DIGESTS: &str = "_digests";
+
+/// The digest file of shard `k` in `dir`: `HEX  shard-NNNNNN.parquet`, one line (the format
+/// of `sha256sum`, so `cd DIR && cat _digests/* | sha256sum -c` checks the dataset).
+pub fn digest_path(dir: &Path, k: usize) -> PathBuf {
+    dir.join(DIGESTS)
+        .join(format!("shard-{k:06}.parquet.sha256"))
+}
+
+/// Writes shard `k` (its encoded `bytes`) into `dir`: the file atomically, then its content
+/// digest. A shard without its digest (a crash between the two) is recomputed.
+pub fn write_shard(dir: &Path, k: usize, bytes: &[u8]) -> Result<(), ShardError> {
+    let digests = dir.join(DIGESTS);
+    std::fs::create_dir_all(&digests).map_err(|e| fail("cannot create", &digests, e))?;
+    write_atomic(&shard_path(dir, k), bytes)?;
+    let line = format!(
+        "{}  shard-{k:06}.parquet\n",
+        crate::digest::sha256_hex(bytes)
+    );
+    write_atomic(&digest_path(dir, k), line.as_bytes())
+}
+
+/// The value of key `key` in a shard file's metadata.
+fn meta_value(reader: &SerializedFileReader<File>, key: &str) -> Option<String> {
     reader
         .metadata()
         .file_metadata()
         .key_value_metadata()?
         .iter()
-        .find(|kv| kv.key == SPEC_HASH_KEY)
+        .find(|kv| kv.key == key)
         .and_then(|kv| kv.value.clone())
 }
 
-/// Whether shard `k` of `sweep` is already in `dir` (its file exists and carries the spec
-/// hash): a finished shard is never recomputed.
+/// The spec hash in a shard file's metadata, or None when the file is missing or is not a
+/// readable shard (then it is recomputed).
+pub fn shard_hash(path: &Path) -> Option<String> {
+    let file = File::open(path).ok()?;
+    let reader = SerializedFileReader::new(file).ok()?;
+    meta_value(&reader, SPEC_HASH_KEY)
+}
+
+/// Checks that shard `k` in `dir` is a shard of the sweep with hash `spec_hash` holding
+/// exactly the points `points`, unchanged since it was written: its bytes match the recorded
+/// digest, its metadata carries the hash and the index `k`, and its `point` column is
+/// `points` in order. The error says what is wrong (for `sweep plot`; a run recomputes it).
+pub fn verify_shard(
+    dir: &Path,
+    k: usize,
+    spec_hash: &str,
+    points: std::ops::Range<usize>,
+) -> Result<(), String> {
+    let path = shard_path(dir, k);
+    let bytes = match std::fs::read(&path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Err("missing".into()),
+        Err(e) => return Err(format!("cannot read it: {e}")),
+    };
+    let recorded = std::fs::read_to_string(digest_path(dir, k))
+        .map_err(|_| format!("no recorded digest ({DIGESTS}/ holds none for it)"))?;
+    let recorded = recorded.split_whitespace().next().unwrap_or_default();
+    if recorded != crate::digest::sha256_hex(&bytes) {
+        return Err("its content does not match the digest recorded when it was written (changed or damaged since)".into());
+    }
+    let file = File::open(&path).map_err(|e| format!("cannot open it: {e}"))?;
+    let reader =
+        SerializedFileReader::new(file).map_err(|e| format!("not a readable shard: {e}"))?;
+    let hash = meta_value(&reader, SPEC_HASH_KEY);
+    if hash.as_deref() != Some(spec_hash) {
+        return Err(format!(
+            "a shard of another sweep (spec hash {}; this one is {spec_hash})",
+            hash.as_deref().unwrap_or("none")
+        ));
+    }
+    let index = meta_value(&reader, "vesicle_sweep.shard");
+    if index.as_deref() != Some(k.to_string().as_str()) {
+        return Err(format!(
+            "shard {} of the sweep, not shard {k}",
+            index.as_deref().unwrap_or("(unnumbered)")
+        ));
+    }
+    let schema = reader.metadata().file_metadata().schema();
+    let point = schema
+        .get_fields()
+        .iter()
+        .find(|f| f.name() == "point")
+        .cloned()
+        .ok_or("no `point` column")?;
+    let projection = Type::group_type_builder(schema.name())
+        .with_fields(vec![point])
+        .build()
+        .map_err(|e| e.to_string())?;
+    let rows = reader
+        .get_row_iter(Some(projection))
+        .map_err(|e| format!("cannot read its points: {e}"))?;
+    let mut got = Vec::new();
+    for row in rows {
+        let row = row.map_err(|e| format!("cannot read its points: {e}"))?;
+        match row.get_column_iter().next() {
+            Some((_, Field::Long(i))) => got.push(*i),
+            _ => return Err("a `point` that is not an integer".into()),
+        }
+    }
+    let want: Vec<i64> = points.clone().map(|i| i as i64).collect();
+    if got != want {
+        let span = match (got.first(), got.last()) {
+            (Some(a), Some(b)) => format!("{} points from {a} to {b}", got.len()),
+            _ => "no points".into(),
+        };
+        return Err(format!(
+            "holds {span}, not the points {} to {}",
+            points.start,
+            points.end.saturating_sub(1)
+        ));
+    }
+    Ok(())
+}
+
+/// Whether shard `k` of `sweep` is already in `dir`, verified ([`verify_shard`]: its digest,
+/// spec hash, index and points): a finished shard is never recomputed, and one that fails the
+/// check is.
 pub fn is_done(sweep: &Sweep, dir: &Path, k: usize) -> bool {
-    shard_hash(&shard_path(dir, k)).as_deref() == Some(sweep.hash().as_str())
+    verify_shard(dir, k, &sweep.hash(), sweep.shard_points(k)).is_ok()
 }
 
 /// The rows of a shard file as JSON objects (column name -> value), for plots and checks.

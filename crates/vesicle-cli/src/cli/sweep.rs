@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use vesicle_plot::{Figure, Panel, Series};
 use vesicle_sweep::analysis::Analysis;
 use vesicle_sweep::run::MANIFEST;
-use vesicle_sweep::shard::{read_rows, shard_path, ShardError};
+use vesicle_sweep::shard::{read_rows, shard_path, verify_shard, ShardError};
 use vesicle_sweep::spec::check_name;
 
 /// Rows as JSON objects (column name -> value).
@@ -129,17 +129,46 @@ fn dataset(dir: &Path) -> Result<(serde_json::Value, JsonRows), Failure> {
         })?;
     }
     let shards = manifest["shards"].as_u64().unwrap_or(0) as usize;
+    let points = manifest["points"].as_u64().unwrap_or(0) as usize;
+    let shard_size = manifest["sweep"]["shard_size"].as_u64().unwrap_or(0) as usize;
+    let spec_hash = manifest["spec_hash"].as_str().unwrap_or_default();
+    if shard_size == 0 || spec_hash.is_empty() || points.div_ceil(shard_size) != shards {
+        return Err(Failure::invalid(format!(
+            "{}: not a sweep manifest (its spec_hash, points, shards and sweep.shard_size do not agree)",
+            manifest_path.display()
+        )));
+    }
+    // Every shard verified before one is drawn: its content digest, spec hash, index and
+    // points; a missing or failing shard is listed and nothing is drawn.
+    let bad: Vec<String> = (0..shards)
+        .filter_map(|k| {
+            let range = k * shard_size..((k + 1) * shard_size).min(points);
+            verify_shard(dir, k, spec_hash, range).err().map(|why| {
+                format!(
+                    "{}: {why}",
+                    shard_path(dir, k)
+                        .file_name()
+                        .unwrap_or_default()
+                        .to_string_lossy()
+                )
+            })
+        })
+        .collect();
+    if !bad.is_empty() {
+        let shown: Vec<&str> = bad.iter().take(10).map(String::as_str).collect();
+        return Err(Failure::invalid(format!(
+            "the sweep in {} is not complete and verified: {} of {shards} shards {} ({}{}); run `vesicle sweep SPEC --out {}` again to compute them",
+            dir.display(),
+            bad.len(),
+            if bad.len() == 1 { "fails" } else { "fail" },
+            shown.join("; "),
+            if bad.len() > shown.len() { "; ..." } else { "" },
+            dir.display()
+        )));
+    }
     let mut rows = Vec::new();
     for k in 0..shards {
-        let path = shard_path(dir, k);
-        if !path.is_file() {
-            return Err(Failure::invalid(format!(
-                "the sweep in {} is not finished: {} is missing (run `vesicle sweep SPEC --out DIR` again)",
-                dir.display(),
-                path.display()
-            )));
-        }
-        rows.extend(read_rows(&path)?);
+        rows.extend(read_rows(&shard_path(dir, k))?);
     }
     Ok((manifest, rows))
 }
