@@ -288,3 +288,37 @@ fn sweep_plot_refuses_a_shard_that_does_not_verify() {
     assert_ok(&plot());
     assert!(a.join("_plot").exists());
 }
+
+// ---- 4. thread counts in range ----
+
+/// `--threads` outside 1..=1024 is refused (exit 2) with a message naming `--threads` and the
+/// range, a negative value too (it said "invalid digit found in string"), before `--out` is
+/// created; a count above the points is capped at them and said so (100000 hung).
+#[test]
+fn threads_out_of_range_are_refused_and_more_than_the_points_capped() {
+    let root = tempfile::tempdir().unwrap();
+    let spec = write(root.path(), "spec.json", &spec_text("", "[1.0, 8.0]", 2));
+    let out = root.path().join("out");
+    for bad in [
+        "-1",
+        "0",
+        "1025",
+        "100000",
+        "-100000",
+        "abc",
+        "1.5",
+        "",
+        "99999999999999999999999",
+    ] {
+        let run = sweep(&spec, &out, &["--threads", bad]);
+        assert_refused(&run, &["--threads", "1 to 1024"]);
+        assert!(!stderr(&run).contains("invalid digit"), "{}", stderr(&run));
+        assert!(!out.exists(), "--threads {bad}: --out created");
+    }
+    let start = std::time::Instant::now();
+    let run = sweep(&spec, &out, &["--threads", "1024"]);
+    assert_ok(&run);
+    assert!(stderr(&run).contains("capped at 4"), "{}", stderr(&run));
+    assert!(start.elapsed().as_secs() < 30, "{:?}", start.elapsed());
+    assert!(stderr(&run).contains("on 4 threads"), "{}", stderr(&run));
+}

@@ -10,6 +10,10 @@ use serde_json::json;
 use std::path::Path;
 use vesicle_ks::integrate::batch::MIN_LANE_STARTS;
 
+/// Largest worker thread count a sweep takes (`--threads`, `threads=`): more threads than
+/// cores only cost memory and start-up, and 100000 made a 0.01 s sweep run for minutes.
+pub const MAX_THREADS: usize = 1024;
+
 /// The manifest file of a sweep directory (a leading underscore: dataset readers skip it).
 pub const MANIFEST: &str = "_sweep.json";
 

@@ -9,7 +9,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use vesicle_plot::{Figure, Panel, Series};
 use vesicle_sweep::analysis::Analysis;
-use vesicle_sweep::run::MANIFEST;
+use vesicle_sweep::run::{MANIFEST, MAX_THREADS};
 use vesicle_sweep::shard::{read_rows, shard_path, verify_shard, ShardError};
 use vesicle_sweep::spec::check_name;
 
@@ -28,8 +28,9 @@ pub struct SweepArgs {
     /// Output directory (one Parquet file per shard, plus `_sweep.json`).
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Worker threads (default: one per core).
-    #[arg(long)]
+    /// Worker threads, 1 to 1024 (default: one per core; never more than the sweep has
+    /// points).
+    #[arg(long, value_parser = parse_threads, allow_hyphen_values = true)]
     threads: Option<usize>,
 }
 
@@ -58,6 +59,17 @@ impl From<ShardError> for Failure {
     }
 }
 
+/// Parses `--threads`: an integer from 1 to [`MAX_THREADS`] (a negative or non-integral value
+/// gets the same message, not the integer parser's "invalid digit").
+fn parse_threads(text: &str) -> Result<usize, String> {
+    let range = format!("allowed an integer from 1 to {MAX_THREADS}");
+    match text.trim().parse::<i128>() {
+        Ok(n) if (1..=MAX_THREADS as i128).contains(&n) => Ok(n as usize),
+        Ok(n) => Err(format!("invalid --threads = {n}: {range}")),
+        Err(_) => Err(format!("invalid --threads = {text:?}: {range}")),
+    }
+}
+
 /// Runs `vesicle sweep`.
 pub fn run(args: SweepArgs) -> Result<(), Failure> {
     if let Some(SweepAction::Plot { dir, color, out }) = args.action {
@@ -74,11 +86,16 @@ pub fn run(args: SweepArgs) -> Result<(), Failure> {
     let sweep = spec
         .resolve(dir)
         .map_err(|e| Failure::invalid(e.to_string()))?;
-    let threads = match args.threads {
-        Some(0) => return Err(Failure::invalid("invalid --threads = 0: allowed >= 1")),
-        Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
+    let requested = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    // No more threads than points: the others would have nothing to do.
+    let threads = requested.min(sweep.points()).max(1);
+    if threads < requested && args.threads.is_some() {
+        eprintln!(
+            "sweep: --threads {requested} capped at {threads}, the number of points of this sweep"
+        );
+    }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
