@@ -322,3 +322,46 @@ fn threads_out_of_range_are_refused_and_more_than_the_points_capped() {
     assert!(start.elapsed().as_secs() < 30, "{:?}", start.elapsed());
     assert!(stderr(&run).contains("on 4 threads"), "{}", stderr(&run));
 }
+
+// ---- 5. the whole spec checked before any work ----
+
+/// An invalid analysis option, an unknown key in `analysis` and an axis written as an array
+/// are refused (exit 2) before `--out` is created, naming the field.
+#[test]
+fn sweep_refuses_invalid_analysis_options_and_arrays_before_any_work() {
+    let root = tempfile::tempdir().unwrap();
+    let out = root.path().join("out");
+    let good = spec_text("", "[1.0, 8.0]", 2);
+    for (text, words) in [
+        (
+            good.replace(
+                r#"{"kind": "steady"}"#,
+                r#"{"kind": "fold", "precision": 0}"#,
+            ),
+            &["precision = 0", "1e-10 <= precision <= 0.1"][..],
+        ),
+        (
+            good.replace(
+                r#"{"kind": "steady"}"#,
+                r#"{"kind": "steady", "periods": 4}"#,
+            ),
+            &["`analysis.periods`"],
+        ),
+        (
+            good.replace(r#""values": [0.5, 1.0]"#, r#""values": [0.0, 1.0]"#),
+            &["point 0", "flow.mean"],
+        ),
+        (
+            good.replace(
+                r#"{"field": "flow.mean", "values": [0.5, 1.0]}"#,
+                r#"["flow.mean", [0.5, 1.0], null]"#,
+            ),
+            &["`axes[1]`", "not an array"],
+        ),
+    ] {
+        let spec = write(root.path(), "spec.json", &text);
+        let run = sweep(&spec, &out, &[]);
+        assert_refused(&run, words);
+        assert!(!out.exists(), "--out created for {text}");
+    }
+}

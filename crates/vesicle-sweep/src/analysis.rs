@@ -150,11 +150,173 @@ pub struct Row {
 impl Analysis {
     /// Checks the options (before any point runs); [`DocError::Invalid`] names the option and
     /// its allowed values.
+    ///
+    /// The ranges are those of the matching CLI command's options ([`documents`]'s constants);
+    /// the message names the spec's field (`periods`, `initial_thetas`, ...).
     pub fn check(&self) -> Result<(), DocError> {
-        if let Analysis::Distribution { method, .. } = self {
-            dist_method(method)?;
+        fn count<T: PartialOrd + std::fmt::Display>(
+            name: &str,
+            v: T,
+            range: std::ops::RangeInclusive<T>,
+        ) -> Result<(), DocError> {
+            if range.contains(&v) {
+                Ok(())
+            } else {
+                Err(DocError::Invalid(format!(
+                    "invalid {name} = {v}: allowed {} <= {name} <= {}",
+                    range.start(),
+                    range.end()
+                )))
+            }
+        }
+        match self {
+            Analysis::Summary | Analysis::Steady => {}
+            Analysis::Attractor { periods } => count("periods", *periods, documents::PERIODS)?,
+            Analysis::Attractors {
+                initial_thetas,
+                initial_alpha,
+                periods,
+            } => {
+                count("initial_thetas", *initial_thetas, documents::INITIAL_THETAS)?;
+                count("periods", *periods, documents::PERIODS)?;
+                if let Some(a) = initial_alpha {
+                    // The upper bound is the shape's alpha_max (< 1 for every shape), checked
+                    // per point ([`Analysis::check_point`]).
+                    if !(a.is_finite() && *a > 0.0 && *a < 1.0) {
+                        return Err(DocError::Invalid(format!(
+                            "invalid initial_alpha = {a}: allowed 0 < initial_alpha < alpha_max of the scene's shape (below 1)"
+                        )));
+                    }
+                }
+            }
+            Analysis::Fold { precision } => {
+                if !(precision.is_finite() && documents::FOLD_PRECISION.contains(precision)) {
+                    let r = documents::FOLD_PRECISION;
+                    return Err(DocError::Invalid(format!(
+                        "invalid precision = {precision}: allowed {:e} <= precision <= {}",
+                        r.start(),
+                        r.end()
+                    )));
+                }
+            }
+            Analysis::RotationNumber {
+                transient_periods,
+                periods,
+            } => {
+                count(
+                    "transient_periods",
+                    *transient_periods,
+                    documents::TRANSIENT_PERIODS,
+                )?;
+                count("periods", *periods, documents::PERIODS)?;
+            }
+            Analysis::Distribution {
+                method,
+                periods,
+                phase,
+                bins,
+            } => {
+                dist_method(method)?;
+                if *phase != 0.0 && *phase != 0.5 {
+                    return Err(DocError::Invalid(format!(
+                        "invalid phase = {phase}: allowed 0 or 0.5"
+                    )));
+                }
+                count("bins", *bins, documents::DIST_BINS)?;
+                let lo = if *phase == 0.5 { 0 } else { 1 };
+                count("periods", *periods, lo..=*documents::DIST_PERIODS.end())?;
+            }
         }
         Ok(())
+    }
+
+    /// Checks this analysis's inputs at one point's scene (before any point runs; no work is
+    /// done): what the matching CLI command refuses as invalid input there (steady: eta_in and
+    /// the shear `flow.mean` in range; the stroboscopic analyses: periodic shear; attractors:
+    /// `initial_alpha` below the shape's alpha_max; fold: eta_in and `flow.amplitude` in
+    /// range; distribution: a `noise` block and an oscillatory flow). What is beyond the work
+    /// bound or fails numerically stays a failed row.
+    pub fn check_point(&self, scene: &Scene) -> Result<(), DocError> {
+        let s = scene.spec();
+        let named = |e: DocError| match e {
+            DocError::Invalid(m) => DocError::Invalid(
+                m.replace("--initial-alpha", "initial_alpha")
+                    .replace("invalid --eta =", "invalid vesicle.eta_in =")
+                    .replace("invalid --amplitude =", "invalid flow.amplitude =")
+                    .replace("invalid eta =", "invalid vesicle.eta_in =")
+                    .replace("invalid shear =", "invalid flow.mean (the steady shear) ="),
+            ),
+            other => other,
+        };
+        match self {
+            Analysis::Summary => Ok(()),
+            Analysis::Steady => {
+                use vesicle_ks::settings::{ETA_IN, STEADY_SHEAR};
+                if !ETA_IN.contains(s.vesicle.eta_in) {
+                    return Err(named(DocError::Invalid(format!(
+                        "invalid eta = {}: allowed 0 < eta <= 1e6",
+                        s.vesicle.eta_in
+                    ))));
+                }
+                if !STEADY_SHEAR.contains(s.flow.mean) {
+                    return Err(named(DocError::Invalid(format!(
+                        "invalid shear = {}: allowed {}",
+                        s.flow.mean, STEADY_SHEAR.allowed
+                    ))));
+                }
+                Ok(())
+            }
+            Analysis::Attractor { .. } | Analysis::RotationNumber { .. } => {
+                documents::require_periodic(scene)
+            }
+            Analysis::Attractors {
+                initial_thetas,
+                initial_alpha,
+                periods,
+            } => documents::attractor_inputs(scene, *initial_thetas, *initial_alpha, *periods)
+                .map(|_| ())
+                .map_err(named),
+            Analysis::Fold { .. } => {
+                documents::check_positive("eta", s.vesicle.eta_in, 1e6).map_err(named)?;
+                documents::check_positive("amplitude", s.flow.amplitude, 1e4).map_err(named)
+            }
+            Analysis::Distribution { .. } => {
+                scene.noise_setup()?;
+                if !(s.flow.frequency > 0.0 && s.flow.amplitude > 0.0) {
+                    return Err(DocError::Invalid(
+                        "`distribution` samples at t = (N + phase)/f and needs an oscillatory flow: flow.frequency > 0 and flow.amplitude > 0".into(),
+                    ));
+                }
+                Ok(())
+            }
+        }
+    }
+
+    /// The analysis's `kind` as written in a spec.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Analysis::Summary => "summary",
+            Analysis::Steady => "steady",
+            Analysis::Attractor { .. } => "attractor",
+            Analysis::Attractors { .. } => "attractors",
+            Analysis::Fold { .. } => "fold",
+            Analysis::RotationNumber { .. } => "rotation_number",
+            Analysis::Distribution { .. } => "distribution",
+        }
+    }
+
+    /// The option names of the analysis `kind` (besides `kind`), None for an unknown kind: a
+    /// spec's `analysis` object with any other key is refused.
+    pub fn option_names(kind: &str) -> Option<&'static [&'static str]> {
+        Some(match kind {
+            "summary" | "steady" => &[],
+            "attractor" => &["periods"],
+            "attractors" => &["initial_thetas", "initial_alpha", "periods"],
+            "fold" => &["precision"],
+            "rotation_number" => &["transient_periods", "periods"],
+            "distribution" => &["method", "periods", "phase", "bins"],
+            _ => return None,
+        })
     }
 
     /// The result columns of this analysis, in order.

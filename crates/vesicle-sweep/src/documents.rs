@@ -78,6 +78,19 @@ fn invalid(message: String) -> DocError {
     DocError::Invalid(message)
 }
 
+/// Allowed shear periods of `attractor`, `attractors` and `rotation-number` (`--periods`).
+pub const PERIODS: std::ops::RangeInclusive<usize> = 1..=10_000_000;
+/// Allowed discarded periods of `rotation-number` (`--transient-periods`).
+pub const TRANSIENT_PERIODS: std::ops::RangeInclusive<usize> = 0..=10_000_000;
+/// Allowed initial angles of `attractors` (`--initial-thetas`).
+pub const INITIAL_THETAS: std::ops::RangeInclusive<usize> = 1..=100_000;
+/// Allowed location precision in ln f of `fold` (`--precision`).
+pub const FOLD_PRECISION: std::ops::RangeInclusive<f64> = 1e-10..=0.1;
+/// Allowed bins of `distribution` (`--bins`).
+pub const DIST_BINS: std::ops::RangeInclusive<usize> = 2..=100_000;
+/// Allowed whole periods of `distribution` (`--periods`; 0 only with phase 0.5).
+pub const DIST_PERIODS: std::ops::RangeInclusive<u64> = 0..=1_000_000;
+
 /// Fails unless the scene's shear is periodic (`flow.amplitude > 0` and `flow.frequency > 0`):
 /// the stroboscopic analyses need a period.
 pub fn require_periodic(scene: &Scene) -> Result<(), DocError> {
@@ -144,12 +157,12 @@ pub fn attractor_inputs(
     initial_alpha: Option<f64>,
     periods: usize,
 ) -> Result<f64, DocError> {
-    if !(1..=100_000).contains(&initial_thetas) {
+    if !INITIAL_THETAS.contains(&initial_thetas) {
         return Err(invalid(format!(
             "invalid --initial-thetas = {initial_thetas}: allowed 1..=100000"
         )));
     }
-    if !(1..=10_000_000).contains(&periods) {
+    if !PERIODS.contains(&periods) {
         return Err(invalid(format!(
             "invalid --periods = {periods}: allowed 1..=10000000"
         )));
@@ -311,7 +324,7 @@ pub(crate) fn checked_together(
 
 /// The checks of [`attractor`]: `periods` in range, periodic shear, the work limit.
 fn attractor_check(scene: &Scene, periods: usize, limit: f64) -> Result<(), DocError> {
-    if !(1..=10_000_000).contains(&periods) {
+    if !PERIODS.contains(&periods) {
         return Err(invalid(format!(
             "invalid periods = {periods}: allowed 1..=10000000"
         )));
@@ -426,7 +439,7 @@ pub fn rotation_number(
     periods: usize,
     limit: f64,
 ) -> Result<Value, DocError> {
-    if periods == 0 || periods > 10_000_000 || transient > 10_000_000 {
+    if !PERIODS.contains(&periods) || !TRANSIENT_PERIODS.contains(&transient) {
         return Err(invalid("invalid --periods / --transient-periods: allowed 1 <= periods <= 1e7, transient <= 1e7".into()));
     }
     require_periodic(scene)?;
@@ -470,7 +483,7 @@ pub fn check_positive(name: &str, v: f64, hi: f64) -> Result<(), DocError> {
 pub fn fold(eta: f64, amplitude: f64, precision: f64, limit: f64) -> Result<Value, DocError> {
     check_positive("eta", eta, 1e6)?;
     check_positive("amplitude", amplitude, 1e4)?;
-    if !(precision.is_finite() && (1e-10..=0.1).contains(&precision)) {
+    if !(precision.is_finite() && FOLD_PRECISION.contains(&precision)) {
         return Err(invalid(format!(
             "invalid --precision = {precision}: allowed 1e-10 <= precision <= 0.1"
         )));
@@ -608,7 +621,7 @@ pub fn distribution(
             "invalid --phase = {phase}: allowed 0 or 0.5"
         )));
     }
-    if !(2..=100_000).contains(&bins) {
+    if !DIST_BINS.contains(&bins) {
         return Err(invalid(format!(
             "invalid --bins = {bins}: allowed 2 <= bins <= 100000"
         )));
@@ -617,7 +630,7 @@ pub fn distribution(
     if !(f > 0.0 && scene.spec().flow.amplitude > 0.0) {
         return Err(invalid("scene field `flow.frequency` = 0: `vesicle distribution` samples at t = (N + phase)/f and needs an oscillatory flow (frequency > 0, amplitude > 0)".to_string()));
     }
-    if periods == 0 && phase == 0.0 || periods > 1_000_000 {
+    if periods == 0 && phase == 0.0 || !DIST_PERIODS.contains(&periods) {
         return Err(invalid(format!(
             "invalid --periods = {periods}: allowed 1 <= periods <= 1e6 (or 0 with --phase 0.5)"
         )));

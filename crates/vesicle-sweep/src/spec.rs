@@ -208,6 +208,9 @@ impl RangeSpec {
 impl SweepSpec {
     /// Parses a spec from JSON text (`source_name` in messages).
     pub fn parse(text: &str, source_name: &str) -> Result<Self, SpecError> {
+        if let Ok(value) = serde_json::from_str::<Value>(text) {
+            check_shape(&value).map_err(|m| err(format!("{source_name}: {m}")))?;
+        } // else: the deserializer below names the syntax error
         let de = &mut serde_json::Deserializer::from_str(text);
         serde_path_to_error::deserialize(de).map_err(|e| {
             let path = e.path().to_string();
@@ -297,12 +300,80 @@ impl SweepSpec {
             crate_version: env!("CARGO_PKG_VERSION").into(),
         };
         for i in (0..points).filter(|_| check_points) {
-            sweep
+            let scene = sweep
                 .scene(i)
                 .map_err(|e| err(format!("point {i} ({}): {e}", sweep.describe(i))))?;
+            sweep.analysis.check_point(&scene).map_err(|e| {
+                err(format!(
+                    "point {i} ({}): analysis `{}`: {e}",
+                    sweep.describe(i),
+                    sweep.analysis.kind()
+                ))
+            })?;
         }
         Ok(sweep)
     }
+}
+
+/// What serde's derives do not refuse: a JSON array where an object is expected (a derived
+/// struct also reads a sequence, by position: `{"start": 0, "stop": 1, "num": 3}` written as
+/// `[0, 1, 3]`), and unknown keys in `analysis` (an internally tagged enum lets them through).
+fn check_shape(spec: &Value) -> Result<(), String> {
+    let not_array = |what: &str, v: &Value, expected: &str| match v {
+        Value::Array(_) => Err(format!(
+            "field `{what}`: a JSON object {expected}, not an array"
+        )),
+        _ => Ok(()),
+    };
+    let Some(spec) = spec.as_object() else {
+        return match spec {
+            Value::Array(_) => Err("a sweep spec is a JSON object, not an array".into()),
+            _ => Ok(()), // the derive names the type
+        };
+    };
+    if let Some(Value::Array(axes)) = spec.get("axes") {
+        for (i, axis) in axes.iter().enumerate() {
+            not_array(
+                &format!("axes[{i}]"),
+                axis,
+                r#"{"field": ..., "values": [...]} or {"field": ..., "range": {...}}"#,
+            )?;
+            if let Some(range) = axis.get("range") {
+                not_array(
+                    &format!("axes[{i}].range"),
+                    range,
+                    r#"{"start": ..., "stop": ..., "num": ..., "scale": ...}"#,
+                )?;
+            }
+        }
+    }
+    if let Some(analysis) = spec.get("analysis") {
+        not_array("analysis", analysis, r#"{"kind": ..., options}"#)?;
+        let kind = analysis.get("kind").and_then(Value::as_str);
+        if let (Some(map), Some(names)) =
+            (analysis.as_object(), kind.and_then(Analysis::option_names))
+        {
+            if let Some(key) = map
+                .keys()
+                .find(|k| k.as_str() != "kind" && !names.contains(&k.as_str()))
+            {
+                let allowed = if names.is_empty() {
+                    "none".to_string()
+                } else {
+                    names
+                        .iter()
+                        .map(|n| format!("`{n}`"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                };
+                return Err(format!(
+                    "field `analysis.{key}`: unknown option of the analysis `{}`: allowed {allowed}",
+                    kind.unwrap_or_default()
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Sets the field at dotted `path` of a scene's JSON to `x`. An integral value is written as

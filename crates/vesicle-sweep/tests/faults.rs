@@ -303,3 +303,135 @@ fn a_restart_recomputes_every_shard_that_does_not_verify() {
         assert_eq!(shard_bytes(&s, d), reference, "{what}");
     }
 }
+
+/// Invalid analysis options, and options that no point of the sweep can take, are refused
+/// when the spec is resolved (before any work), naming the field and its range: each ran to
+/// exit 0 with every row `failed` and the folder locked to the bad spec.
+#[test]
+fn invalid_analysis_options_are_refused_before_any_work() {
+    let cases: [(&str, &str, &[&str]); 12] = [
+        (
+            r#"{"kind": "attractor", "periods": 0}"#,
+            BASE,
+            &["periods = 0", "1 <= periods <= 10000000"],
+        ),
+        (
+            r#"{"kind": "fold", "precision": 0}"#,
+            BASE,
+            &["precision = 0", "1e-10 <= precision <= 0.1"],
+        ),
+        (
+            r#"{"kind": "rotation_number", "periods": 0}"#,
+            BASE,
+            &["periods = 0", "1 <= periods"],
+        ),
+        (
+            r#"{"kind": "rotation_number", "transient_periods": 20000000}"#,
+            BASE,
+            &["transient_periods", "<= 10000000"],
+        ),
+        (
+            r#"{"kind": "attractors", "initial_thetas": 0}"#,
+            BASE,
+            &["initial_thetas = 0", "1 <= initial_thetas <= 100000"],
+        ),
+        (
+            r#"{"kind": "attractors", "initial_alpha": 5}"#,
+            BASE,
+            &["initial_alpha = 5", "alpha_max"],
+        ),
+        (
+            r#"{"kind": "attractors", "initial_alpha": 0.4}"#,
+            BASE,
+            &["point 0", "initial_alpha = 0.4", "alpha_max = 0.3"],
+        ),
+        (
+            r#"{"kind": "distribution"}"#,
+            BASE,
+            &["point 0", "noise", "missing"],
+        ),
+        (
+            r#"{"kind": "distribution", "phase": 0.3}"#,
+            BASE,
+            &["phase = 0.3", "0 or 0.5"],
+        ),
+        (
+            r#"{"kind": "distribution", "bins": 1}"#,
+            BASE,
+            &["bins = 1", "2 <= bins <= 100000"],
+        ),
+        (
+            r#"{"kind": "steady"}"#,
+            &BASE.replace(r#""mean": 1.0"#, r#""mean": 0.0"#),
+            &["point 0", "flow.mean", "allowed"],
+        ),
+        (
+            r#"{"kind": "attractor"}"#,
+            &BASE.replace(r#""frequency": 0.1"#, r#""frequency": 0.0"#),
+            &["point 0", "periodic shear"],
+        ),
+    ];
+    for (analysis, base, words) in cases {
+        let text = spec_text("", AXES, analysis).replace(BASE, base);
+        let e = resolve(&text).unwrap_err();
+        assert!(e.contains("analysis"), "{analysis}: {e}");
+        for w in words {
+            assert!(e.contains(w), "{analysis}: no {w:?} in {e}");
+        }
+    }
+    // In range: accepted.
+    for analysis in [
+        r#"{"kind": "attractor", "periods": 1}"#,
+        r#"{"kind": "attractors", "initial_thetas": 4, "initial_alpha": 0.3, "periods": 10}"#,
+        r#"{"kind": "fold", "precision": 0.1}"#,
+        r#"{"kind": "rotation_number", "transient_periods": 0, "periods": 1}"#,
+        r#"{"kind": "steady"}"#,
+    ] {
+        resolve(&spec_text("", AXES, analysis)).unwrap_or_else(|e| panic!("{analysis}: {e}"));
+    }
+}
+
+/// An unknown key inside `analysis` is refused (it was accepted and ignored), naming it and
+/// the analysis's options; so is a JSON array where an object is expected (serde's derives
+/// read a sequence by position: a range `[0.5, 2, 3]` was start, stop, num).
+#[test]
+fn unknown_analysis_keys_and_arrays_for_objects_are_refused() {
+    for (analysis, words) in [
+        (
+            r#"{"kind": "attractor", "period": 5}"#,
+            &["`analysis.period`", "`periods`"][..],
+        ),
+        (
+            r#"{"kind": "summary", "periods": 5}"#,
+            &["`analysis.periods`", "allowed none"],
+        ),
+        (r#"{"kind": "steady", "x": 1}"#, &["`analysis.x`"]),
+        (
+            r#"{"kind": "distribution", "bin": 5}"#,
+            &["`analysis.bin`", "`bins`"],
+        ),
+        (r#"["attractor", 5]"#, &["field `analysis`", "not an array"]),
+    ] {
+        let e = resolve(&spec_text("", AXES, analysis)).unwrap_err();
+        for w in words {
+            assert!(e.contains(w), "{analysis}: no {w:?} in {e}");
+        }
+    }
+    for (axes, words) in [
+        (
+            r#"[["flow.amplitude", [0.5, 1.0], null]]"#,
+            &["field `axes[0]`", "not an array"][..],
+        ),
+        (
+            r#"[{"field": "flow.amplitude", "range": [0.5, 2.0, 3]}]"#,
+            &["field `axes[0].range`", "not an array"],
+        ),
+    ] {
+        let e = resolve(&spec_text("", axes, r#"{"kind": "summary"}"#)).unwrap_err();
+        for w in words {
+            assert!(e.contains(w), "{axes}: no {w:?} in {e}");
+        }
+    }
+    let e = resolve(r#"[{"field": "flow.amplitude"}]"#).unwrap_err();
+    assert!(e.contains("not an array"), "{e}");
+}
