@@ -12,6 +12,7 @@
 #![warn(missing_docs)]
 
 pub mod bench;
+pub mod conformance;
 pub mod output;
 pub mod progress;
 pub mod provenance;
