@@ -128,8 +128,24 @@ fn check_same(dir: &Path, manifest: &serde_json::Value, hash: &str) -> Result<()
 /// Checks that `dir` holds the manifest of `sweep` (what [`plan`] writes): a shard is written
 /// only into the dataset of its own sweep.
 pub fn check_manifest(sweep: &Sweep, dir: &Path) -> Result<(), ShardError> {
-    match read_manifest(dir)? {
-        Some(m) => check_same(dir, &m, &sweep.hash()),
+    /// Only the hash (the rest is skipped, not built: a task per shard reads this).
+    #[derive(serde::Deserialize)]
+    struct Hash {
+        spec_hash: Option<String>,
+    }
+    let path = dir.join(MANIFEST);
+    let text = match std::fs::read_to_string(&path) {
+        Ok(t) => Some(t),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+        Err(e) => return Err(ShardError(format!("cannot read {}: {e}", path.display()))),
+    };
+    match text {
+        Some(t) => {
+            let hash = serde_json::from_str::<Hash>(&t)
+                .ok()
+                .and_then(|h| h.spec_hash);
+            check_same(dir, &json!({ "spec_hash": hash }), &sweep.hash())
+        }
         None => Err(ShardError(format!(
             "{} holds no {MANIFEST}: plan the sweep first (`vesicle sweep`, `vesicle_ks.sweep`)",
             dir.display()
