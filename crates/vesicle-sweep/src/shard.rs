@@ -11,6 +11,12 @@
 //! `atol`, `dt`, `crate_version`. File metadata: `vesicle_sweep.spec_hash`, `.shard`,
 //! `.shards`. Uncompressed (the build carries no codec), no timestamps: the bytes depend only
 //! on the rows.
+//!
+//! Each shard's SHA-256 is recorded beside it when it is written ([`write_shard`]:
+//! `_digests/shard-NNNNNN.parquet.sha256`, in `sha256sum`'s format; one file per shard, so
+//! Dask tasks writing shards at once never share a file). A shard counts as done, on a restart
+//! and for `vesicle sweep plot`, only when [`verify_shard`] passes: its bytes match the
+//! digest, and its metadata and `point` column are those of this sweep and this shard.
 
 use crate::analysis::{Cell, ColumnType, Row};
 use crate::spec::Sweep;
