@@ -14,9 +14,14 @@ tree() {
 }
 build=$(tree -e normal,build)
 test=$(tree -e normal,build,dev --features "$features")
-# package@version -> features, for the packages in both builds
-diffs=$(join -j1 <(awk '{print $1"@"$2, $3}' <<<"$build" | sort -u) \
-                 <(awk '{print $1"@"$2, $3}' <<<"$test" | sort -u) |
+# package@version -> its feature sets (a package built for the host, by a proc-macro, and for
+# the target can appear twice with different features in one build: compare the sets), for the
+# packages in both builds
+sets() {
+    awk '{print $1"@"$2, ($3 == "" ? "-" : $3)}' | sort -u |
+        awk '{a[$1] = ($1 in a) ? a[$1] "|" $2 : $2} END {for (k in a) print k, a[k]}' | sort
+}
+diffs=$(join -j1 <(sets <<<"$build") <(sets <<<"$test") |
         awk '$2 != $3 && $1 !~ /^pyo3@/')
 if [[ -n "$diffs" ]]; then
     echo "check-features: these packages get other features in the test build than in the build"

@@ -18,6 +18,7 @@ pub mod progress;
 pub mod provenance;
 #[cfg(feature = "reference")]
 pub mod reference;
+pub mod truth;
 pub mod verify;
 
 use std::path::{Path, PathBuf};

@@ -17,7 +17,7 @@ fn dense_output_matches_every_golden_trajectory() {
     let (rtol, atol) = (1e-10, 1e-12);
     let method = Method::Explicit(Explicit::new(Pair::Dop853, rtol, atol));
     let mut checked = 0;
-    for (scene, g) in verify::load_all(&golden::default_dir()).unwrap() {
+    for (scene, g, _) in verify::load_all(&golden::default_dir()).unwrap() {
         let scene = scene.with_output(OutputMode::Dense).unwrap();
         let traj = match scene.run_with(&method) {
             Ok(t) => t,

@@ -81,7 +81,7 @@ fn every_integrator_matches_every_golden_file() {
 
 #[test]
 fn golden_files_carry_provenance_and_agree() {
-    for (scene, g) in verify::load_all(&golden::default_dir()).unwrap() {
+    for (scene, g, _) in verify::load_all(&golden::default_dir()).unwrap() {
         assert_eq!(g.scene_hash, scene.spec().hash());
         for key in ["python", "numpy", "scipy", "jax", "diffrax"] {
             assert!(
@@ -150,9 +150,12 @@ fn a_corrupted_golden_file_fails_naming_it() {
     g.content_hash = g.compute_content_hash();
     std::fs::write(&path, g.to_text()).unwrap();
     let pairs = verify::load_all(&dir).unwrap();
-    let (scene, g) = pairs.iter().find(|(_, g)| g.name == "steady-tt").unwrap();
+    let (scene, g, _) = pairs
+        .iter()
+        .find(|(_, g, _)| g.name == "steady-tt")
+        .unwrap();
     for m in verify::verify_methods() {
-        let row = verify::verify_row(scene, g, &m);
+        let row = verify::verify_row(scene, g, &m, None);
         assert_eq!(
             row.outcome,
             Outcome::Fail,
@@ -204,7 +207,7 @@ fn a_tampered_bound_cannot_widen_the_budget() {
         .with_times(g.samples.t().to_vec())
         .unwrap();
     for m in verify::verify_methods() {
-        let row = verify::verify_row(&scene, &g, &m);
+        let row = verify::verify_row(&scene, &g, &m, None);
         assert_eq!(row.outcome, Outcome::Fail, "{}", row.integrator);
         assert!(row.budget.unwrap() < 1e-3, "{:?}", row.budget);
     }

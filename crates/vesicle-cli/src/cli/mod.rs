@@ -248,6 +248,16 @@ enum GoldenAction {
         #[arg(long)]
         golden: Option<PathBuf>,
     },
+    /// Compute the extended-precision truth of every golden scene (or of the named ones) into
+    /// tests/golden/truth/NAME.json: 128 and 192 bits, Gragg-Bulirsch-Stoer, self-checked;
+    /// with the reference feature also grades diffrax Dopri8 against it.
+    Truth {
+        /// Scene names (default: every golden scene).
+        scenes: Vec<String>,
+        /// Golden directory (default: this source tree's tests/golden).
+        #[arg(long)]
+        golden: Option<PathBuf>,
+    },
     /// Regenerate the analysis goldens (tests/golden/analysis/analysis.json) from the
     /// independent Python analysis reference, for the points of tests/golden/analysis/spec.json.
     RegenerateAnalysis {
@@ -421,6 +431,69 @@ fn regenerate(scenes: Vec<PathBuf>, golden: Option<PathBuf>) -> Result<(), Failu
         vesicle_harness::output::note(&format!("wrote {}", p.display()));
     }
     Ok(())
+}
+
+/// `vesicle golden truth`: the truth files, diffrax graded through the bridge when it is built.
+fn golden_truth(scenes: Vec<String>, golden: Option<PathBuf>) -> Result<(), Failure> {
+    use vesicle_harness::truth::{regenerate, TruthFileError};
+    let dir = golden.unwrap_or_else(vesicle_harness::verify::golden::default_dir);
+    let (written, skipped) =
+        regenerate(&dir, &scenes, cross_check_grader().as_deref()).map_err(|e| match e {
+            TruthFileError::Golden(g) => Failure::from(g),
+            other => Failure::io(other.to_string()),
+        })?;
+    for p in written {
+        vesicle_harness::output::note(&format!("wrote {}", p.display()));
+    }
+    for (name, why) in skipped {
+        vesicle_harness::output::note(&format!("skipped {name}: {why}"));
+    }
+    Ok(())
+}
+
+type BoxedGrader = Box<
+    dyn Fn(
+            &vesicle_ks::scene::Scene,
+            &vesicle_harness::verify::golden::Golden,
+            &[f64],
+        ) -> Result<(vesicle_ks::Samples, String, String, f64, f64), String>
+        + Sync,
+>;
+
+/// The golden's cross-check solver (diffrax Dopri8 at the golden's tolerances) at the truth's
+/// times, through the Python bridge.
+#[cfg(feature = "reference")]
+fn cross_check_grader() -> Option<BoxedGrader> {
+    Some(Box::new(|scene, g, times| {
+        let cc = &g.cross_check;
+        vesicle_harness::reference::solve(
+            scene.spec(),
+            &g.name,
+            &cc.library,
+            &cc.solver,
+            cc.rtol,
+            cc.atol,
+            times,
+        )
+        .map(|sol| {
+            (
+                sol.samples,
+                cc.library.clone(),
+                cc.solver.clone(),
+                cc.rtol,
+                cc.atol,
+            )
+        })
+        .map_err(|e| e.to_string())
+    }))
+}
+
+#[cfg(not(feature = "reference"))]
+fn cross_check_grader() -> Option<BoxedGrader> {
+    vesicle_harness::output::note(
+        "golden truth: built without the reference feature, so diffrax is not graded (the golden's SciPy data are)",
+    );
+    None
 }
 
 #[cfg(feature = "reference")]
@@ -598,12 +671,47 @@ fn dispatch(command: Command, limit: f64) -> Result<(), Failure> {
             let rows = vesicle_harness::verify::verify(&dir, &methods)?;
             let dense = vesicle_harness::verify::verify_dense(&dir, &methods)?;
             let analysis = vesicle_harness::verify::analysis::rows(&dir)?;
+            let truth_pairs: Vec<_> = vesicle_harness::verify::load_all(&dir)?
+                .into_iter()
+                .filter_map(|(scene, g, t)| t.map(|t| (scene, g, t)))
+                .collect();
+            let references = vesicle_harness::verify::truth::reference_rows(
+                &truth_pairs
+                    .iter()
+                    .map(|(_, g, t)| (g.clone(), t.clone()))
+                    .collect::<Vec<_>>(),
+            );
+            let order = truth_pairs
+                .iter()
+                .find(|(_, g, _)| g.name == "tt-f0.1")
+                .map(|(scene, g, t)| vesicle_harness::verify::order::rows(scene, &g.name, t))
+                .unwrap_or_default();
+            let graded = rows.iter().filter(|r| r.truth.is_some()).count();
+            let truth_failed = rows
+                .iter()
+                .filter_map(|r| r.truth.as_ref())
+                .chain(references.iter().map(|r| &r.error))
+                .filter(|e| !e.outcome.ok())
+                .count();
+            let order_failed =
+                order.iter().filter(|r| !r.outcome.ok()).count() + usize::from(order.is_empty());
+            let conformance = vesicle_harness::conformance::run_pack();
+            // a budget exceeded fails verify; a method that cannot finish a problem (an explicit
+            // pair on a stiff one, at its step limit) is reported with its numbers, not failed
+            let conformance_failed = conformance
+                .rows
+                .iter()
+                .filter(|r| r.verdict == vesicle_harness::conformance::Verdict::Fail)
+                .count();
             let failed = rows.iter().filter(|r| !r.outcome.ok()).count();
             let dense_failed = dense.iter().filter(|r| !r.outcome.ok()).count();
             let analysis_failed = analysis.iter().filter(|r| !r.outcome.ok()).count();
             if json {
                 output::write_json(
                     &serde_json::json!({"schema_version": SCHEMA_VERSION, "rows": rows, "failed": failed,
+                        "truth_references": references, "truth_failed": truth_failed,
+                        "order_rows": order, "order_failed": order_failed,
+                        "conformance": conformance, "conformance_failed": conformance_failed,
                         "dense_rows": dense, "dense_failed": dense_failed,
                         "analysis_rows": analysis, "analysis_failed": analysis_failed}),
                     None,
@@ -619,10 +727,24 @@ fn dispatch(command: Command, limit: f64) -> Result<(), Failure> {
                     dense_failed,
                     vesicle_harness::verify::analysis::markdown(&analysis),
                 ))?;
+                output::write_stdout(&format!(
+                    "\n## True errors against the extended-precision truth\n\nEvery integrator at the verify settings and both double-precision references, against tests/golden/truth (128 and 192 bits, Gragg-Bulirsch-Stoer; budget = the method's own tolerance budget + the truth's self-check, no reference error in it). {graded} integrator rows and {} reference rows graded; scenes without a truth file are not graded.\n\n{}\n{truth_failed} true-error rows failed\n\n## Convergence order against the truth\n\n{}\n{order_failed} order rows failed\n\n## Conformance: DETEST and stiff test problems\n\n{}\n{conformance_failed} conformance rows over budget\n",
+                    references.len(),
+                    vesicle_harness::verify::truth::markdown(&rows, &references),
+                    vesicle_harness::verify::order::markdown(&order),
+                    vesicle_harness::conformance::render_table(&conformance),
+                ))?;
             }
-            if failed + dense_failed + analysis_failed > 0 {
+            if failed
+                + dense_failed
+                + analysis_failed
+                + truth_failed
+                + order_failed
+                + conformance_failed
+                > 0
+            {
                 return Err(Failure::io(format!(
-                    "{failed} trajectory, {dense_failed} dense-output and {analysis_failed} analysis verify rows failed"
+                    "{failed} trajectory, {dense_failed} dense-output, {analysis_failed} analysis, {truth_failed} true-error, {order_failed} convergence-order and {conformance_failed} conformance verify rows failed"
                 )));
             }
             Ok(())
@@ -633,6 +755,9 @@ fn dispatch(command: Command, limit: f64) -> Result<(), Failure> {
         Command::Golden {
             action: GoldenAction::RegenerateAnalysis { golden },
         } => regenerate_analysis(golden),
+        Command::Golden {
+            action: GoldenAction::Truth { scenes, golden },
+        } => golden_truth(scenes, golden),
         Command::Geometry { v_star, alpha } => {
             let report = vesicle_ks::model::geometry::geometry_report(v_star, alpha)
                 .map_err(|e| Failure::invalid(format!("invalid geometry request: {e}")))?;

@@ -20,7 +20,10 @@
 
 pub mod analysis;
 pub mod golden;
+pub mod order;
+pub mod truth;
 
+use crate::truth::TruthFile;
 use golden::{Golden, GoldenError};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -82,6 +85,9 @@ pub struct Row {
     pub rhs_evals: u64,
     /// Wall seconds of the run.
     pub wall_seconds: f64,
+    /// The run's error against the extended-precision truth (scenes with a truth file).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub truth: Option<truth::TrueError>,
 }
 
 fn max_dev(a: &[f64], b: &[f64]) -> f64 {
@@ -100,8 +106,14 @@ fn errors(traj: &Trajectory, g: &Golden) -> (f64, f64) {
     )
 }
 
-/// Runs one golden scene with one integrator.
-pub fn verify_row(scene: &Scene, golden: &Golden, method: &Method) -> Row {
+/// Runs one golden scene with one integrator; with the scene's truth, grades the same run
+/// against it too ([`truth::TrueError`]).
+pub fn verify_row(
+    scene: &Scene,
+    golden: &Golden,
+    method: &Method,
+    truth: Option<&TruthFile>,
+) -> Row {
     let mut row = Row {
         scene: golden.name.clone(),
         integrator: method.name().to_string(),
@@ -114,6 +126,7 @@ pub fn verify_row(scene: &Scene, golden: &Golden, method: &Method) -> Row {
         steps: 0,
         rhs_evals: 0,
         wall_seconds: 0.0,
+        truth: None,
     };
     let traj = match scene.run_with(method) {
         Ok(t) => t,
@@ -136,45 +149,31 @@ pub fn verify_row(scene: &Scene, golden: &Golden, method: &Method) -> Row {
             return row;
         }
     };
-    let own = match (method, method.tolerances()) {
-        (Method::Adaptive(_) | Method::Explicit(_), Some((rtol, atol))) => {
-            let scale = golden
-                .samples
-                .theta()
-                .iter()
-                .chain(golden.samples.alpha())
-                .fold(1.0f64, |m, v| m.max(v.abs()));
-            let interpolant = if scene.output() == OutputMode::Dense {
-                DENSE_LOCAL_TOLERANCES * (rtol * scale + atol)
-            } else {
-                0.0
-            };
-            Ok(traj.stats.accumulated_tolerance(rtol, atol, scale) + interpolant)
-        }
-        (Method::Rk4(rk), _) => scene
-            .run_with(&Method::Rk4(Rk4 {
-                dt: rk.dt / 2.0,
-                ..*rk
-            }))
-            .map(|half| {
-                let (da, dt) = (
-                    max_dev(traj.samples.alpha(), half.samples.alpha()),
-                    max_dev(traj.samples.theta(), half.samples.theta()),
-                );
-                2.0 * 16.0 / 15.0 * da.max(dt) + 1e-12
-            }),
-        (other, _) => Err(IntegrateError::InvalidSetting {
-            field: "integrator",
-            value: other.name().into(),
-            allowed:
-                "a method verify can budget: rk4 (step halving) or an adaptive one (its tolerances)",
-        }),
-    };
+    // the agreement budget's scale: the golden trajectory's largest |alpha|, |theta|
+    let scale = golden
+        .samples
+        .theta()
+        .iter()
+        .chain(golden.samples.alpha())
+        .fold(1.0f64, |m, v| m.max(v.abs()));
+    let own = own_budget(scene, &traj, method, scale);
     row.steps = traj.stats.steps;
     row.rhs_evals = traj.stats.rhs_evals;
     row.wall_seconds = traj.stats.wall_seconds;
     row.max_err_alpha = Some(ea);
     row.max_err_theta = Some(et);
+    if let (Some(t), Ok(own)) = (truth, &own) {
+        row.truth = Some(truth::TrueError::grade(t, &traj, method, *own, scale));
+    }
+    // RK4's agreement budget allows 1e-12 of round-off against the golden data (the true-error
+    // budget derives its own, truth::TrueError::grade)
+    let own = own.map(|o| {
+        if matches!(method, Method::Rk4(_)) {
+            o + 1e-12
+        } else {
+            o
+        }
+    });
     match own {
         Ok(own) => {
             let budget = own + reference_uncertainty;
@@ -199,8 +198,62 @@ pub fn verify_row(scene: &Scene, golden: &Golden, method: &Method) -> Row {
     row
 }
 
+/// The error a run of `method` may have from its settings alone: for the adaptive methods the
+/// accumulated local tolerance `steps (rtol scale + atol)` (plus [`DENSE_LOCAL_TOLERANCES`]
+/// local tolerances where samples are interpolated); for RK4 twice its Richardson estimate
+/// `16/15 max |y(dt) - y(dt/2)|` from a second run at `dt/2` (round-off not included: the
+/// agreement and the true-error tables each add their own). `scale >= 1` is the largest
+/// |alpha|, |theta| of the scene.
+pub fn own_budget(
+    scene: &Scene,
+    traj: &Trajectory,
+    method: &Method,
+    scale: f64,
+) -> Result<f64, IntegrateError> {
+    match (method, method.tolerances()) {
+        (Method::Adaptive(_) | Method::Explicit(_), Some((rtol, atol))) => {
+            let interpolant = if scene.output() == OutputMode::Dense {
+                DENSE_LOCAL_TOLERANCES * (rtol * scale + atol)
+            } else {
+                0.0
+            };
+            Ok(traj.stats.accumulated_tolerance(rtol, atol, scale) + interpolant)
+        }
+        (Method::Rk4(rk), _) => scene
+            .run_with(&Method::Rk4(Rk4 {
+                dt: rk.dt / 2.0,
+                ..*rk
+            }))
+            .map(|half| {
+                let (da, dt) = (
+                    max_dev(traj.samples.alpha(), half.samples.alpha()),
+                    max_dev(traj.samples.theta(), half.samples.theta()),
+                );
+                2.0 * 16.0 / 15.0 * da.max(dt)
+            }),
+        (other, _) => Err(IntegrateError::InvalidSetting {
+            field: "integrator",
+            value: other.name().into(),
+            allowed:
+                "a method verify can budget: rk4 (step halving) or an adaptive one (its tolerances)",
+        }),
+    }
+}
+
+/// Loads every golden scene of `dir` with its golden file and its truth file, if it has one
+/// (errors name the file; a stale truth file is an error).
+pub fn load_all(dir: &Path) -> Result<Vec<(Scene, Golden, Option<TruthFile>)>, GoldenError> {
+    load_all_without_truth(dir)?
+        .into_iter()
+        .map(|(scene, g)| {
+            let t = TruthFile::load(dir, &g)?;
+            Ok((scene, g, t))
+        })
+        .collect()
+}
+
 /// Loads every golden scene of `dir` with its golden file (errors name the file).
-pub fn load_all(dir: &Path) -> Result<Vec<(Scene, Golden)>, GoldenError> {
+pub fn load_all_without_truth(dir: &Path) -> Result<Vec<(Scene, Golden)>, GoldenError> {
     golden::scene_files(dir)?
         .into_iter()
         .map(|path| {
@@ -246,21 +299,24 @@ pub fn verify_dense(dir: &Path, methods: &[Method]) -> Result<Vec<Row>, GoldenEr
         .collect();
     let pairs = load_all(dir)?
         .into_iter()
-        .map(|(scene, g)| {
+        .map(|(scene, g, t)| {
             let scene = scene
                 .with_output(OutputMode::Dense)
                 .map_err(|e| GoldenError {
                     path: g.name.clone(),
                     message: e.to_string(),
                 })?;
-            Ok((scene, g))
+            Ok((scene, g, t))
         })
         .collect::<Result<Vec<_>, GoldenError>>()?;
     table(pairs, &dense)
 }
 
 /// Rows of `methods` on the loaded golden scenes, in (scene, integrator) order.
-fn table(pairs: Vec<(Scene, Golden)>, methods: &[Method]) -> Result<Vec<Row>, GoldenError> {
+fn table(
+    pairs: Vec<(Scene, Golden, Option<TruthFile>)>,
+    methods: &[Method],
+) -> Result<Vec<Row>, GoldenError> {
     let jobs: Vec<(usize, usize)> = (0..pairs.len())
         .flat_map(|i| (0..methods.len()).map(move |j| (i, j)))
         .collect();
@@ -268,7 +324,8 @@ fn table(pairs: Vec<(Scene, Golden)>, methods: &[Method]) -> Result<Vec<Row>, Go
     let rows = jobs
         .par_iter()
         .map(|&(i, j)| {
-            let row = verify_row(&pairs[i].0, &pairs[i].1, &methods[j]);
+            let (scene, golden, truth) = &pairs[i];
+            let row = verify_row(scene, golden, &methods[j], truth.as_ref());
             pb.inc(1);
             row
         })
