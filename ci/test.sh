@@ -30,6 +30,7 @@ RUSTDOCFLAGS="-D warnings" cargo doc --release --locked --no-deps -p vesicle-ks
 if [[ -f reference/python/analysis_selftest.py ]]; then
     .venv/bin/python reference/python/analysis_selftest.py
 fi
+.venv/bin/python reference/python/truth_selftest.py
 cargo build --release --locked --workspace
 cargo test --release --locked --workspace --features "$features"
 VESICLE_CLI="$PWD/target/release/vesicle" bash ci/test-py-package.sh
