@@ -47,6 +47,7 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
     let mut rows: Vec<Row> = Vec::new();
     let mut names = Vec::new();
     let mut overheads = Vec::new();
+    let mut floors: Vec<(String, f64)> = Vec::new();
     let files = bench::scene_files(opts.quick).map_err(Failure::io)?;
     let ours = bench::our_methods(&ladder);
     let peer_names = peers::peer_names().map_err(ref_err)?;
@@ -64,7 +65,14 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
         let scene = Scene::new(spec.clone())?;
         // The error is measured at the samples and the stroboscopic points t = n/f.
         let scene = scene.with_times(bench::error_times(&scene))?;
-        let reference = peers::reference(&spec, &name, scene.times()).map_err(ref_err)?;
+        // the truth of the scene (cached in bench/truth), so that no peer is its own reference
+        let reference = bench::truth_reference(
+            &scene,
+            &name,
+            &vesicle_harness::repo_root().join("bench").join("truth"),
+        )
+        .map_err(Failure::io)?;
+        floors.push((name.clone(), reference.agreement));
         for m in &ours {
             let row = bench::our_row(&scene, &name, &reference, m, budget);
             if overhead::reported(m) {
@@ -112,7 +120,7 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
         "load_average_before": load_before,
         "load_average_after": load_after,
         "versions": versions,
-        "error_measure": "max over the 200 evenly spaced samples and the stroboscopic points t = n/f of |alpha - ref| and |theta - ref|; reference SciPy DOP853 rtol 1e-13 checked against diffrax Dopri8 rtol 1e-13",
+        "error_measure": "max over the 200 evenly spaced samples and the stroboscopic points t = n/f of |alpha - ref| and |theta - ref|; reference: the extended-precision truth of each scene (vesicle-truth, Gragg-Bulirsch-Stoer at 128 and 192 bits, self-checked; bench/truth), rounded to f64: the floor line of the plot is its self-check plus that rounding",
         "timing": "at least 5 timed runs after one warm-up: minimum, median, maximum; ratios of medians, a tie when the min-max bands overlap; JIT compile time separate",
         "rows": rows,
         "overhead": overheads,
@@ -145,7 +153,7 @@ pub fn work_precision(opts: Options) -> Result<(), Failure> {
     md += "\n";
     md += &batch.markdown().replacen("# ", "## ", 1);
     super::output::write_file(&opts.out.join(format!("{stem}.md")), md.as_bytes())?;
-    let mut fig = bench::plot(&rows, &names);
+    let mut fig = bench::plot_with_floor(&rows, &names, &floors);
     // The figure writes NAME.json with its plot data: keep it apart from the results JSON.
     fig.name = format!("{stem}-plot");
     super::figures::write_figure(&fig, &opts.out)?;

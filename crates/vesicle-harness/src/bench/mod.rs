@@ -22,6 +22,7 @@ pub use error::BenchError;
 pub use rhs_cost::{rhs_cost, RhsCost};
 
 use serde::Serialize;
+use std::path::Path;
 use std::time::Instant;
 use vesicle_ks::integrate::{Ladder, Method};
 use vesicle_ks::scene::{Scene, Trajectory};
@@ -55,8 +56,77 @@ pub struct Reference {
     /// Times, alpha and theta.
     #[serde(flatten)]
     pub samples: Samples,
-    /// Max disagreement of the two independent references it was checked against.
+    /// The reference's own error: the truth's self-check plus the f64 rounding of its values
+    /// (the floor line of the plots).
     pub agreement: f64,
+}
+
+/// The benchmark's reference of a scene: its extended-precision truth at `scene.times()`
+/// ([`crate::truth`], 128 and 192 bits, self-checked), so that no library — SciPy included —
+/// is measured against itself or against a solver of its own family. The truth is cached in
+/// `cache_dir/NAME.json` (the scene's hash and the times must match; else it is computed,
+/// 10 to 60 s a scene, and written). The f64 rounding of the truth's values adds at most
+/// half an ulp of each value to a measured error: [`Reference::agreement`] is the truth's
+/// self-check plus that rounding, the floor below which no error can be resolved.
+pub fn truth_reference(scene: &Scene, name: &str, cache_dir: &Path) -> Result<Reference, String> {
+    use crate::provenance::SceneHash;
+    use crate::truth::{problem_at, TruthFile};
+    let hash = scene.spec().hash();
+    let path = cache_dir.join(format!("{name}.json"));
+    let cached = std::fs::read_to_string(&path)
+        .ok()
+        .and_then(|t| serde_json::from_str::<TruthFile>(&t).ok())
+        .filter(|f| {
+            f.scene_hash == hash
+                && f.t.len() == scene.times().len()
+                && f.t
+                    .iter()
+                    .zip(scene.times())
+                    .all(|(a, b)| a.to_bits() == b.to_bits())
+        });
+    let file = match cached {
+        Some(f) => f,
+        None => {
+            let (problem, stated) =
+                problem_at(scene, name, scene.times().to_vec()).map_err(|e| e.to_string())?;
+            let truth =
+                vesicle_truth::reference::truth(&problem).map_err(|e| format!("{name}: {e}"))?;
+            let mut f = TruthFile::from_truth(name, &problem, truth);
+            f.scene_hash = hash;
+            f.golden_content_hash = "none (a benchmark scene)".into();
+            f.problem = stated;
+            f.provenance.generator = "vesicle bench work-precision".into();
+            std::fs::create_dir_all(cache_dir)
+                .map_err(|e| format!("{}: {e}", cache_dir.display()))?;
+            crate::output::write_file(&path, f.to_text().as_bytes()).map_err(|e| e.to_string())?;
+            f
+        }
+    };
+    let column = |c: &str| -> Option<Vec<f64>> {
+        let i = file.components.iter().position(|x| x == c)?;
+        Some(
+            file.values
+                .iter()
+                .map(|v| v[i].parse::<f64>().unwrap_or(f64::NAN))
+                .collect(),
+        )
+    };
+    let theta = column("theta").ok_or("truth without theta")?;
+    let alpha = column("alpha")
+        .unwrap_or_else(|| vec![file.problem.alpha_rest.unwrap_or(f64::NAN); file.t.len()]);
+    let rounding = alpha
+        .iter()
+        .chain(&theta)
+        .fold(0.0f64, |m, v| m.max(0.5 * f64::EPSILON * v.abs()));
+    let samples = Samples::new(file.t.clone(), alpha, theta).map_err(|e| e.to_string())?;
+    Ok(Reference {
+        source: format!(
+            "the extended-precision truth (vesicle-truth: Gragg-Bulirsch-Stoer at 128 and 192 bits, self-check {:.1e}), rounded to f64",
+            file.self_check
+        ),
+        samples,
+        agreement: file.self_check + rounding,
+    })
 }
 
 /// One configuration of one solver on one scene.
@@ -517,6 +587,12 @@ fn label(lib: &str) -> String {
 /// Log-log error against median wall time, one panel per scene: each library's Pareto front
 /// in its own colour and marker, a whisker per point from the fastest to the slowest repeat.
 pub fn plot(rows: &[Row], scenes: &[String]) -> Figure {
+    plot_with_floor(rows, scenes, &[])
+}
+
+/// [`plot`] with each scene's reference floor (`(scene, floor)`: the truth's own error and the
+/// f64 rounding of its values) drawn as a dashed grey line across the panel.
+pub fn plot_with_floor(rows: &[Row], scenes: &[String], floors: &[(String, f64)]) -> Figure {
     let mut fig = Figure::new(
         "work-precision",
         "Work-precision: each library's Pareto front, max error (samples and t = n/f) against median wall time; whiskers: min-max over the repeats",
@@ -540,7 +616,7 @@ pub fn plot(rows: &[Row], scenes: &[String]) -> Figure {
             let x: Vec<f64> = front.iter().map(|r| median(r)).collect();
             let y: Vec<f64> = front
                 .iter()
-                .map(|r| r.error.unwrap_or(f64::NAN).max(1e-16))
+                .map(|r| r.error.unwrap_or(f64::NAN).max(1e-17))
                 .collect();
             let band: Vec<(f64, f64)> = front
                 .iter()
@@ -563,6 +639,27 @@ pub fn plot(rows: &[Row], scenes: &[String]) -> Figure {
                     ..series
                 }
             });
+        }
+        if let Some((_, floor)) = floors.iter().find(|(s, _)| s == scene) {
+            let times: Vec<f64> = rows
+                .iter()
+                .filter(|r| &r.scene == scene && r.error.is_some())
+                .map(median)
+                .filter(|t| t.is_finite() && *t > 0.0)
+                .collect();
+            let (lo, hi) = times
+                .iter()
+                .fold((f64::INFINITY, 0.0f64), |(a, b), &t| (a.min(t), b.max(t)));
+            if lo.is_finite() && hi > 0.0 {
+                panel = panel.with(
+                    Series::dashed(
+                        "the truth's error + f64 rounding",
+                        vec![lo, hi],
+                        vec![floor.max(1e-17); 2],
+                    )
+                    .rgb(120, 120, 120),
+                );
+            }
         }
         fig = fig.with(panel);
     }
@@ -623,7 +720,7 @@ pub fn plot_solvers(rows: &[Row], scenes: &[String]) -> Figure {
                         solver.to_string(),
                         pts.iter().map(|r| median(r)).collect(),
                         pts.iter()
-                            .map(|r| r.error.unwrap_or(f64::NAN).max(1e-16))
+                            .map(|r| r.error.unwrap_or(f64::NAN).max(1e-17))
                             .collect(),
                     )
                     .rgb(r, g, b)
