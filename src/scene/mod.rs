@@ -195,24 +195,94 @@ pub struct SceneFile {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub description: Option<String>,
     /// The vesicle.
+    #[serde(deserialize_with = "object::one")]
     pub vesicle: VesicleSpec,
     /// The shear flow.
+    #[serde(deserialize_with = "object::one")]
     pub flow: FlowSpec,
     /// The initial state.
+    #[serde(deserialize_with = "object::one")]
     pub initial: InitialSpec,
     /// Output times.
+    #[serde(deserialize_with = "object::one")]
     pub time: TimeSpec,
     /// The integrator.
+    #[serde(deserialize_with = "object::one")]
     pub integrator: IntegratorSpec,
     /// Optional thermal noise (fixed shapes only; read by `vesicle distribution`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        deserialize_with = "object::optional",
+        skip_serializing_if = "Option::is_none"
+    )]
     pub noise: Option<NoiseSpec>,
     /// Optional output mode (default exact landings).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        deserialize_with = "object::optional",
+        skip_serializing_if = "Option::is_none"
+    )]
     pub output: Option<OutputSpec>,
     /// Optional events to locate (results in the trajectory's `events`).
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[serde(
+        default,
+        deserialize_with = "object::each",
+        skip_serializing_if = "Vec::is_empty"
+    )]
     pub events: Vec<EventSpec>,
+}
+
+/// The blocks of a scene are JSON objects, and only objects: serde's derived `Deserialize`
+/// of a struct also takes a sequence and reads it by position (`"flow": [1, 2, 3]` would be
+/// mean 1, amplitude 2, frequency 3), which these `deserialize_with` helpers refuse with
+/// "expected an object, found an array" (the path, e.g. `flow`, is added by
+/// `serde_path_to_error`). An object goes to the struct's own derived code unchanged, through
+/// the same map access, so every valid scene parses exactly as before.
+mod object {
+    use serde::de::{self, Deserialize, Deserializer, MapAccess, SeqAccess, Visitor};
+    use std::fmt;
+    use std::marker::PhantomData;
+
+    /// `T` read from a JSON object only.
+    struct Object<T>(T);
+
+    impl<'de, T: Deserialize<'de>> Deserialize<'de> for Object<T> {
+        fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            struct Only<T>(PhantomData<T>);
+            impl<'de, T: Deserialize<'de>> Visitor<'de> for Only<T> {
+                type Value = T;
+                fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                    f.write_str("an object")
+                }
+                fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<T, A::Error> {
+                    T::deserialize(de::value::MapAccessDeserializer::new(map))
+                }
+                fn visit_seq<A: SeqAccess<'de>>(self, _seq: A) -> Result<T, A::Error> {
+                    Err(de::Error::custom("expected an object, found an array"))
+                }
+            }
+            d.deserialize_any(Only(PhantomData)).map(Object)
+        }
+    }
+
+    /// A block that must be an object.
+    pub(super) fn one<'de, D: Deserializer<'de>, T: Deserialize<'de>>(d: D) -> Result<T, D::Error> {
+        Object::deserialize(d).map(|o| o.0)
+    }
+
+    /// An optional block: an object, or `null` (absent is the field's default).
+    pub(super) fn optional<'de, D: Deserializer<'de>, T: Deserialize<'de>>(
+        d: D,
+    ) -> Result<Option<T>, D::Error> {
+        Option::<Object<T>>::deserialize(d).map(|o| o.map(|o| o.0))
+    }
+
+    /// A list of blocks, each an object.
+    pub(super) fn each<'de, D: Deserializer<'de>, T: Deserialize<'de>>(
+        d: D,
+    ) -> Result<Vec<T>, D::Error> {
+        Vec::<Object<T>>::deserialize(d).map(|v| v.into_iter().map(|o| o.0).collect())
+    }
 }
 
 /// The model a scene needs, built from its fields.
