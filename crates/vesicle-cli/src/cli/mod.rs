@@ -23,14 +23,15 @@ pub use vesicle_sweep::SCHEMA_VERSION;
 #[command(
     name = "vesicle",
     version,
-    about = "Generalized Keller-Skalak vesicle dynamics in shear flow",
-    args_conflicts_with_subcommands = true
+    about = "Generalized Keller-Skalak vesicle dynamics in shear flow"
 )]
 struct Cli {
     #[command(subcommand)]
     command: Command,
     /// Largest estimated work accepted, in integrator steps (default 1e8, a few minutes):
-    /// every command estimates its work from its inputs and refuses more (exit 2).
+    /// every command estimates its work from its inputs and refuses more (exit 2). Global:
+    /// before or after the subcommand (`vesicle --max-work 1e9 run S` or `vesicle run S
+    /// --max-work 1e9`).
     #[arg(long, global = true)]
     max_work: Option<f64>,
 }
