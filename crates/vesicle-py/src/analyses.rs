@@ -64,7 +64,7 @@ fn document<'py>(
         Ok(doc) => json_to_py(py, &doc),
         Err(DocError::Invalid(m)) => Err(PyValueError::new_err(m)),
         Err(DocError::Scene(e)) => Err(scene_error(&e)),
-        Err(DocError::Integrate(e)) => Err(integrate_error(py, &e, None)),
+        Err(DocError::Integrate(e)) => Err(integrate_error(py, &e, None, "")),
         Err(DocError::Work(e)) => Err(work_error(py, &e, "")),
     }
 }

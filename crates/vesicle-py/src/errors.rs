@@ -94,9 +94,15 @@ pub fn geometry_error(e: &GeometryError) -> PyErr {
 /// invalid integrator setting as `ValueError`.
 /// `hint` (the advice of [`vesicle_ks::scene::accuracy::instability_hint`]) is appended to the
 /// message as the CLI appends it.
-pub fn integrate_error(py: Python<'_>, e: &IntegrateError, hint: Option<&str>) -> PyErr {
+/// `prefix` (e.g. `scenes[3]: ` in run_many) goes before the message.
+pub fn integrate_error(
+    py: Python<'_>,
+    e: &IntegrateError,
+    hint: Option<&str>,
+    prefix: &str,
+) -> PyErr {
     if matches!(e, IntegrateError::InvalidSetting { .. }) {
-        return PyValueError::new_err(e.to_string());
+        return PyValueError::new_err(format!("{prefix}{e}"));
     }
     let (t, state, kind, reason): (Option<f64>, Option<Vec<f64>>, &str, Option<String>) = match e {
         IntegrateError::DomainExit { t, state, reason } => (
@@ -113,8 +119,8 @@ pub fn integrate_error(py: Python<'_>, e: &IntegrateError, hint: Option<&str>) -
         _ => (None, None, "other", None),
     };
     let err = IntegrationError::new_err(match hint {
-        Some(h) => format!("{e}; {h}"),
-        None => e.to_string(),
+        Some(h) => format!("{prefix}{e}; {h}"),
+        None => format!("{prefix}{e}"),
     });
     let set = || -> PyResult<()> {
         let value = err.value(py);
@@ -138,8 +144,17 @@ pub fn integrate_error(py: Python<'_>, e: &IntegrateError, hint: Option<&str>) -
 
 /// Runs `f`, turning a panic (a kernel bug; user input never panics) into an error message,
 /// so it becomes a Python `RuntimeError` instead of unwinding into the interpreter.
+///
+/// The unwinding of an interrupted call ([`crate::interrupt::Interrupted`]) is no panic: it
+/// passes on to the top of the call's worker thread ([`crate::interrupt::interruptible`]).
 pub fn guard<T>(f: impl FnOnce() -> T) -> Result<T, Panic> {
-    vesicle_sweep::analysis::catch_panic(f).map_err(Panic)
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
+        Ok(value) => Ok(value),
+        Err(payload) => match crate::interrupt::payload_panic(payload) {
+            Ok(panic) => Err(panic),
+            Err(interrupted) => std::panic::resume_unwind(interrupted),
+        },
+    }
 }
 
 /// A caught panic's message.

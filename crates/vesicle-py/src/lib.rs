@@ -5,13 +5,15 @@
 //! [`batch::run`] and [`batch::run_many`] (integrate with the GIL released, a batch on a local
 //! rayon pool), [`trajectory::PyTrajectory`] (numpy arrays, picklable), the analyses of
 //! [`analyses`] (the CLI's JSON as Python objects), and the exception
-//! [`errors::IntegrationError`]. Every kernel error is mapped to a Python exception
+//! [`errors::IntegrationError`]. Ctrl-C stops `run`, `run_many` and a local sweep promptly
+//! ([`interrupt`]). Every kernel error is mapped to a Python exception
 //! ([`errors`]); kernel panics are caught and raised as `RuntimeError`.
 
 mod analyses;
 mod batch;
 mod convert;
 mod errors;
+mod interrupt;
 mod scene;
 mod sweep;
 mod trajectory;
@@ -48,5 +50,6 @@ fn _vesicle_ks(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::_sweep_plan, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::_sweep_shard, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::_sweep_local, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::_sweep_threads, m)?)?;
     Ok(())
 }

@@ -3,14 +3,17 @@
 //! ([`vesicle_sweep`]); `vesicle_ks.sweep` (python/vesicle_ks/_sweep.py) runs the shards
 //! locally or as Dask tasks.
 
+use crate::batch::threads_arg;
 use crate::convert::py_to_json;
 use crate::errors::{guard, Panic};
+use crate::interrupt::{interruptible, Stopped};
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyString;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use vesicle_sweep::shard::ShardError;
-use vesicle_sweep::{run_local, run_shard, Sweep, SweepSpec};
+use vesicle_sweep::{plan, run_shard, Sweep, SweepSpec};
 
 fn spec_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
@@ -20,16 +23,9 @@ fn shard_error(e: ShardError) -> PyErr {
     PyOSError::new_err(e.0)
 }
 
-fn pool(threads: Option<usize>) -> PyResult<rayon::ThreadPool> {
-    let n = match threads {
-        Some(0) => {
-            return Err(PyValueError::new_err(
-                "invalid threads = 0: allowed None or threads >= 1",
-            ))
-        }
-        Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
+/// A pool of `threads` (as [`threads_arg`] reads them), never more than `points`.
+fn pool(threads: Option<&Bound<'_, PyAny>>, points: usize) -> PyResult<rayon::ThreadPool> {
+    let n = threads_arg(threads)?.min(points).max(1);
     rayon::ThreadPoolBuilder::new()
         .num_threads(n)
         .build()
@@ -95,32 +91,63 @@ fn sweep_from(canonical: &str) -> PyResult<Sweep> {
 /// threads with the GIL released, unless its file is already there; returns whether it
 /// computed. The body of a Dask task.
 #[pyfunction]
-#[pyo3(signature = (canonical, out, k, threads = 1))]
+#[pyo3(signature = (canonical, out, k, threads = None))]
 pub fn _sweep_shard(
     py: Python<'_>,
     canonical: &str,
     out: PathBuf,
     k: usize,
-    threads: Option<usize>,
+    threads: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<bool> {
     let sweep = sweep_from(canonical)?;
-    let pool = pool(threads)?;
+    let one = 1usize.into_pyobject(py)?.into_any();
+    let pool = pool(Some(threads.unwrap_or(&one)), sweep.points())?;
     let outcome = py.detach(|| guard(|| pool.install(|| run_shard(&sweep, &out, k, &|| {}))));
     outcome?.map_err(shard_error)
 }
 
-/// Runs every pending shard on this machine (the code of `vesicle sweep`), GIL released;
-/// returns the number of shards computed.
+/// Checks `threads=` of a sweep (None or 1 to 1024) before anything is created.
+#[pyfunction]
+#[pyo3(signature = (threads = None))]
+pub fn _sweep_threads(threads: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
+    threads_arg(threads).map(|_| ())
+}
+
+/// Runs every pending shard on this machine, one after the other (the code of `vesicle
+/// sweep`: [`vesicle_sweep::run_local`]), GIL released; returns (shards computed, None), or
+/// on Ctrl-C (checked between points; the shard in flight is dropped, every shard written
+/// before stays) (shards computed before it, the KeyboardInterrupt).
 #[pyfunction]
 #[pyo3(signature = (canonical, out, threads = None))]
 pub fn _sweep_local(
     py: Python<'_>,
     canonical: &str,
     out: PathBuf,
-    threads: Option<usize>,
-) -> PyResult<usize> {
+    threads: Option<&Bound<'_, PyAny>>,
+) -> PyResult<(usize, Option<Py<PyAny>>)> {
     let sweep = sweep_from(canonical)?;
-    let pool = pool(threads)?;
-    let outcome = py.detach(|| guard(|| pool.install(|| run_local(&sweep, &out, &|| {}))));
-    Ok(outcome?.map_err(shard_error)?.computed)
+    let pool = pool(threads, sweep.points())?;
+    let computed = AtomicUsize::new(0);
+    let outcome = interruptible(py, |stop| {
+        guard(|| {
+            pool.install(|| -> Result<(), ShardError> {
+                for k in plan(&sweep, &out)? {
+                    stop.check();
+                    if run_shard(&sweep, &out, k, &|| stop.check())? {
+                        computed.fetch_add(1, Ordering::Relaxed);
+                    }
+                }
+                Ok(())
+            })
+        })
+    });
+    let computed = computed.into_inner();
+    match outcome {
+        Ok(done) => {
+            done?.map_err(shard_error)?;
+            Ok((computed, None))
+        }
+        Err(Stopped::Signal(e)) => Ok((computed, Some(e.into_value(py).into_any()))),
+        Err(Stopped::Panic(p)) => Err(p.into()),
+    }
 }
