@@ -176,7 +176,9 @@ def test_local_run_killed_and_resumed_equals_uninterrupted(tmp_path):
         time.sleep(0.005)
     proc.send_signal(signal.SIGKILL)
     proc.wait()
-    done = len(shard_files(out))
+    # A shard is complete when its digest (_digests/, written after the shard file) is there
+    # too: a kill between the two leaves a shard that the restart verifies and recomputes.
+    done = sum(1 for n in shard_files(out) if (out / "_digests" / f"{n}.sha256").is_file())
     assert 0 < done < shards, f"the kill came too late or too early ({done} of {shards} shards)"
     resumed = subprocess.run([exe, "sweep", str(path), "--out", str(out)], capture_output=True, text=True)
     assert resumed.returncode == 0, resumed.stderr
