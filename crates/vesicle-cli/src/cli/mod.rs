@@ -428,10 +428,15 @@ fn regenerate(scenes: Vec<PathBuf>, golden: Option<PathBuf>) -> Result<(), Failu
             ReferenceError::MissingEnvironment { .. } => Failure::invalid(e.to_string()),
             other => Failure::io(other.to_string()),
         })?;
-    for p in written {
+    for p in &written {
         vesicle_harness::output::note(&format!("wrote {}", p.display()));
     }
-    Ok(())
+    // a regenerated golden makes its truth file stale: write the truth of the same scenes
+    let names: Vec<String> = written
+        .iter()
+        .filter_map(|p| p.file_stem().and_then(|s| s.to_str()).map(String::from))
+        .collect();
+    golden_truth(names, Some(dir))
 }
 
 /// `vesicle golden truth`: the truth files, diffrax graded through the bridge when it is built.
